@@ -1,0 +1,78 @@
+"""The exceptions of `cell`, in one place.
+
+Every error a user can cause derives from `InputError` (itself a `ValueError`), is raised early, and
+says what was wrong and how to fix it. Errors of the world rather than of the input (no reachable
+grasp, a browser that never connects) derive from `CellError` only. Each carries its data as
+attributes, so a program can react without parsing the message.
+"""
+
+from __future__ import annotations
+
+
+class CellError(Exception):
+    """Base of every exception raised by `cell`."""
+
+
+class InputError(CellError, ValueError):
+    """An argument, file or scenario is malformed; the message names it and the expected form."""
+
+
+# --- optimisation engine (cell.moo) -------------------------------------------------------------
+class ProblemError(InputError):
+    """A problem has bounds of the wrong shape, xl > xu, or `evaluate` returned a wrong shape or NaN."""
+
+
+class UnknownName(InputError):
+    """A name (algorithm, problem, robot, scenario, object, objective) is not one of the known ones."""
+
+    def __init__(self, kind: str, name: str, known):
+        self.kind, self.name, self.known = kind, name, sorted(known)
+        super().__init__(f"unknown {kind} {name!r}; known: {', '.join(self.known)}")
+
+
+# --- objects, hands, candidates (cell.object, cell.contact) --------------------------------------
+class MeshError(InputError):
+    """A mesh cannot be used: unreadable, empty, not watertight without CoM/inertia, bad scale."""
+
+
+class HandsError(InputError):
+    """Human hands are malformed or not on the object (the message says how far off they are)."""
+
+
+class NoCandidates(InputError):
+    """No robot contact candidate survives (gripper too small for every feature, hands everywhere)."""
+
+
+# --- robots, IK, collision (cell.reach) ----------------------------------------------------------
+class RobotError(InputError):
+    """A robot description is malformed (missing URDF, bad base pose, unknown frame)."""
+
+
+class FrameNotFound(RobotError):
+    def __init__(self, name: str, available):
+        self.name, self.available = name, list(available)
+        super().__init__(f"frame {name!r} not in the model; available: {', '.join(self.available)}")
+
+
+class NotWithinLimits(InputError):
+    def __init__(self, joint: str, value: float, lower: float, upper: float):
+        self.joint, self.value, self.lower, self.upper = joint, value, lower, upper
+        super().__init__(f"joint {joint!r} = {value:.4g} rad outside its limits [{lower:.4g}, {upper:.4g}]")
+
+
+# --- scenarios and the plan (cell.plan) -----------------------------------------------------------
+class ScenarioError(InputError):
+    """A scenario (file or object) has a missing, misspelt or invalid entry; the message says which."""
+
+
+class Unreachable(CellError):
+    """No candidate grasp is reachable and collision-free; `reasons` maps each candidate to why."""
+
+    def __init__(self, message: str, reasons=None):
+        self.reasons = dict(reasons or {})
+        super().__init__(message)
+
+
+# --- view (cell.view) ------------------------------------------------------------------------------
+class ViewerError(CellError):
+    """The viewer or the headless browser could not be started or did not connect in time."""
