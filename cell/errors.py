@@ -76,3 +76,12 @@ class Unreachable(CellError):
 # --- view (cell.view) ------------------------------------------------------------------------------
 class ViewerError(CellError):
     """The viewer or the headless browser could not be started or did not connect in time."""
+
+
+class GripperTooSmall(InputError):
+    """A grasp needs a wider jaw opening than the robot's gripper has."""
+
+    def __init__(self, robot: str, width: float, max_opening: float):
+        self.robot, self.width, self.max_opening = robot, width, max_opening
+        super().__init__(f"robot {robot!r}: jaw opening {width:.4g} m is outside [0, max_opening = "
+                         f"{max_opening:.4g} m]; choose a narrower contact or a larger gripper")

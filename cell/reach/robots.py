@@ -1,0 +1,220 @@
+"""Robots as data: a TOML file in `robots/` (installed as `cell.robots`) → a `Robot` with Pinocchio models.
+
+Every model is expressed in the robot's base frame (its URDF root, the Pinocchio universe); a
+robot is placed in the world by a 4×4 `base_pose` (`oMbase`, checked by `check_base_pose`).
+
+Adding a robot from any URDF is one TOML file in `robots/` with these keys (paths starting with
+`erd:` are relative to example-robot-data's `robots/` folder, other relative paths to the TOML
+file's folder; meshes are resolved as `package://` URIs from example-robot-data's share folder and
+the TOML file's folder):
+
+- `name` (str): the robot's name, as given to `cell.robot(name)`; the file is `<name>.toml`.
+- `urdf`, `srdf` (str): the description; the SRDF's `disable_collisions` filter self-collision
+  pairs and its `default` group state is the home configuration unless `q_home` is given.
+- `tcp_frame` (str): the tool centre point frame, between the jaws, z (say) pointing out of the hand.
+  If the URDF has no such frame, give `tcp_parent` (a frame name) and `tcp_offset` ((3,) m, in the
+  parent frame, same orientation) and it is added.
+- `closing_axis`, `approach_axis` ((3,) unit, TCP frame): the direction the jaws close along and the
+  direction the hand moves in to grasp; they must be orthogonal.
+- `max_opening` (m): the widest inner gap between the jaws.
+- `finger_joints` (list of joint names, may be empty): prismatic jaw joints, each set to half the
+  opening (`Robot.with_opening`); empty for a gripper with fixed jaws.
+- `finger_geometries` (list of `fnmatch` patterns): collision geometries that may touch the object
+  at the contact (see `cell.reach.collision`).
+- `q_home` (list, rad or m, optional): home configuration, `nq` values.
+
+Only revolute and prismatic joints are supported (nq == nv), and q lists the arm joints first.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+import functools
+import importlib.metadata
+import importlib.resources
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from cell.errors import FrameNotFound, GripperTooSmall, RobotError, UnknownName
+
+RIGID_TOL = 1e-6
+"""Tolerance on RᵀR = I, det R = 1 and the last row (0, 0, 0, 1) of a base pose."""
+
+_KEYS = {"name", "urdf", "srdf", "tcp_frame", "tcp_parent", "tcp_offset", "closing_axis",
+         "approach_axis", "max_opening", "finger_joints", "finger_geometries", "q_home"}
+_REQUIRED = {"name", "urdf", "srdf", "tcp_frame", "closing_axis", "approach_axis", "max_opening",
+             "finger_joints", "finger_geometries"}
+
+
+@dataclass(frozen=True, eq=False)
+class Robot:
+    """An arm with a parallel gripper; every model in the robot's base frame (m, rad).
+
+    `model`, `collision_model`, `visual_model` are Pinocchio models (the collision model holds the
+    SRDF-filtered self-collision pairs); create data with `model.createData()` and
+    `pin.GeometryData(collision_model)`, never share them between threads.
+    `closing_axis`, `approach_axis` : (3,) unit vectors in the TCP frame.
+    `arm_q`, `finger_q` : indices into q of the arm joints (moved by IK) and of the jaw joints.
+    `finger_geometries` : indices into `collision_model.geometryObjects` of the jaw geometries.
+    """
+
+    name: str
+    model: pin.Model
+    collision_model: pin.GeometryModel
+    visual_model: pin.GeometryModel
+    tcp_frame: str
+    tcp_frame_id: int
+    q_home: np.ndarray
+    max_opening: float
+    closing_axis: np.ndarray
+    approach_axis: np.ndarray
+    arm_q: np.ndarray
+    finger_q: np.ndarray
+    finger_geometries: tuple[int, ...]
+
+    @property
+    def lower(self) -> np.ndarray:
+        """(nq,) lower joint limits, rad or m."""
+        return self.model.lowerPositionLimit
+
+    @property
+    def upper(self) -> np.ndarray:
+        """(nq,) upper joint limits, rad or m."""
+        return self.model.upperPositionLimit
+
+    def with_opening(self, q, width: float) -> np.ndarray:
+        """q with the jaws opened to an inner gap of `width` m (unchanged for fixed jaws)."""
+        if not 0.0 <= width <= self.max_opening + 1e-9:
+            raise GripperTooSmall(self.name, width, self.max_opening)
+        q = np.array(q, dtype=float)
+        q[self.finger_q] = width / 2.0
+        return q
+
+    def tcp_pose(self, q) -> np.ndarray:
+        """(4, 4) `baseMtcp` at configuration q (forward kinematics, base frame, m)."""
+        data = self.model.createData()
+        pin.framesForwardKinematics(self.model, data, np.asarray(q, dtype=float))
+        return data.oMf[self.tcp_frame_id].homogeneous
+
+
+def robot_names() -> list[str]:
+    """Names of the robots described in `cell.robots` (one TOML file each)."""
+    return sorted(p.name[:-5] for p in importlib.resources.files("cell.robots").iterdir()
+                  if p.name.endswith(".toml"))
+
+
+@functools.cache
+def robot(name: str) -> Robot:
+    """The robot described by `robots/<name>.toml` (cached per name); `UnknownName` if there is none."""
+    if not isinstance(name, str) or name not in robot_names():
+        raise UnknownName("robot", str(name), robot_names())
+    path = Path(str(importlib.resources.files("cell.robots").joinpath(f"{name}.toml")))
+    return load_robot(path)
+
+
+def load_robot(path) -> Robot:
+    """A `Robot` from a TOML description file (keys in this module's docstring)."""
+    path = Path(path)
+    try:
+        spec = tomllib.loads(path.read_text())
+    except (OSError, tomllib.TOMLDecodeError) as exc:
+        raise RobotError(f"cannot read robot description {path}: {exc}") from exc
+    unknown, missing = set(spec) - _KEYS, _REQUIRED - set(spec)
+    if unknown or missing:
+        raise RobotError(f"robot description {path}: unknown keys {sorted(unknown)}, missing keys "
+                         f"{sorted(missing)}; the keys are documented in cell/reach/robots.py")
+    share = _erd_share()
+    urdf, srdf = (_resolve(spec[k], path.parent, share) for k in ("urdf", "srdf"))
+    model, collision_model, visual_model = pin.buildModelsFromUrdf(
+        str(urdf), package_dirs=[str(share), str(path.parent)])
+    if model.nq != model.nv:
+        raise RobotError(f"robot {spec['name']!r}: only revolute/prismatic joints are supported "
+                         f"(nq {model.nq} != nv {model.nv})")
+    if "tcp_parent" in spec:
+        _add_tcp_frame(model, spec["tcp_frame"], spec["tcp_parent"], spec.get("tcp_offset", [0, 0, 0]))
+    if not model.existFrame(spec["tcp_frame"]):
+        raise FrameNotFound(spec["tcp_frame"], [f.name for f in model.frames])
+    collision_model.addAllCollisionPairs()
+    pin.removeCollisionPairs(model, collision_model, str(srdf))
+    q_home = _home(model, spec, srdf)
+    closing, approach = (np.asarray(spec[k], dtype=float) for k in ("closing_axis", "approach_axis"))
+    if closing.shape != (3,) or approach.shape != (3,) or abs(closing @ approach) > 1e-9 or \
+            not np.allclose([closing @ closing, approach @ approach], 1.0):
+        raise RobotError(f"robot {spec['name']!r}: closing_axis {closing} and approach_axis "
+                         f"{approach} must be orthogonal unit 3-vectors")
+    finger_q = np.array([_joint_q(model, j) for j in spec["finger_joints"]], dtype=int)
+    arm_q = np.setdiff1d(np.arange(model.nq), finger_q)
+    fingers = tuple(i for i, g in enumerate(collision_model.geometryObjects)
+                    if any(fnmatch.fnmatchcase(g.name, p) for p in spec["finger_geometries"]))
+    if not fingers:
+        raise RobotError(f"robot {spec['name']!r}: finger_geometries {spec['finger_geometries']} "
+                         f"match none of {[g.name for g in collision_model.geometryObjects]}")
+    return Robot(name=spec["name"], model=model, collision_model=collision_model,
+                 visual_model=visual_model, tcp_frame=spec["tcp_frame"],
+                 tcp_frame_id=model.getFrameId(spec["tcp_frame"]), q_home=q_home,
+                 max_opening=float(spec["max_opening"]), closing_axis=closing,
+                 approach_axis=approach, arm_q=arm_q, finger_q=finger_q, finger_geometries=fingers)
+
+
+def check_base_pose(base_pose) -> np.ndarray:
+    """`base_pose` as a (4, 4) float rigid transform `oMbase` (world frame, m); `RobotError` if not one."""
+    if isinstance(base_pose, pin.SE3):
+        base_pose = base_pose.homogeneous
+    M = np.asarray(base_pose, dtype=float)
+    if M.shape != (4, 4) or not np.all(np.isfinite(M)):
+        raise RobotError(f"base_pose must be a finite 4x4 rigid transform, got shape {M.shape}")
+    R = M[:3, :3]
+    if not np.allclose(M[3], [0, 0, 0, 1], atol=RIGID_TOL) or \
+            not np.allclose(R.T @ R, np.eye(3), atol=RIGID_TOL) or np.linalg.det(R) < 0:
+        raise RobotError(f"base_pose is not a rigid transform (rotation must be orthonormal with "
+                         f"det +1, last row 0 0 0 1):\n{M}")
+    return M
+
+
+def _erd_share() -> Path:
+    """example-robot-data's share folder (the package ships no Python loader since 6.x)."""
+    return Path(str(importlib.metadata.distribution("example-robot-data").locate_file(
+        "cmeel.prefix/share")))
+
+
+def _resolve(entry: str, folder: Path, share: Path) -> Path:
+    path = share / "example-robot-data" / "robots" / entry[4:] if entry.startswith("erd:") \
+        else folder / entry
+    if not path.is_file():
+        raise RobotError(f"robot description file {entry!r} not found (looked at {path})")
+    return path
+
+
+def _add_tcp_frame(model: pin.Model, name: str, parent: str, offset) -> None:
+    if not model.existFrame(parent):
+        raise FrameNotFound(parent, [f.name for f in model.frames])
+    parent_id = model.getFrameId(parent)
+    frame = model.frames[parent_id]
+    placement = frame.placement * pin.SE3(np.eye(3), np.asarray(offset, dtype=float))
+    model.addFrame(pin.Frame(name, frame.parentJoint, parent_id, placement, pin.FrameType.OP_FRAME))
+
+
+def _joint_q(model: pin.Model, name: str) -> int:
+    if not model.existJointName(name):
+        raise RobotError(f"finger joint {name!r} not in the model; joints: {list(model.names)[1:]}")
+    return model.joints[model.getJointId(name)].idx_q
+
+
+def _home(model: pin.Model, spec: dict, srdf: Path) -> np.ndarray:
+    if "q_home" in spec:
+        q = np.asarray(spec["q_home"], dtype=float)
+        if q.shape != (model.nq,):
+            raise RobotError(f"q_home has {q.size} values, the model has nq = {model.nq}")
+    else:
+        pin.loadReferenceConfigurations(model, str(srdf), False)
+        if "default" not in model.referenceConfigurations:
+            raise RobotError(f"{srdf} has no 'default' group state; give q_home in the TOML file")
+        q = np.array(model.referenceConfigurations["default"], dtype=float)
+    if np.any(q < model.lowerPositionLimit) or np.any(q > model.upperPositionLimit):
+        raise RobotError(f"q_home {q} is outside the joint limits")
+    q.setflags(write=False)
+    return q
