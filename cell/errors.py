@@ -85,3 +85,8 @@ class GripperTooSmall(InputError):
         self.robot, self.width, self.max_opening = robot, width, max_opening
         super().__init__(f"robot {robot!r}: jaw opening {width:.4g} m is outside [0, max_opening = "
                          f"{max_opening:.4g} m]; choose a narrower contact or a larger gripper")
+
+
+# --- added by cell.object ------------------------------------------------------------------------
+class PoseError(InputError):
+    """A pose is not a finite (4, 4) rigid transform (orthonormal rotation, det +1, last row 0 0 0 1)."""
