@@ -1,0 +1,101 @@
+"""`minimize`: the one entry point of the engine, and its `Result`."""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import time as _time
+from dataclasses import dataclass
+
+import numpy as np
+
+from cell.errors import InputError, UnknownName
+from cell.moo.pareto import _non_dominated
+from cell.moo.problem import Checked
+
+#: algorithm name → (module, options class name); each module has `run(problem, pop_size, n_iter, rng, options)`.
+ALGORITHMS = {
+    "mopso": ("cell.moo.mopso", "MOPSOOptions"),
+}
+
+
+@dataclass(frozen=True)
+class Result:
+    """The final non-dominated set of one run.
+
+    X : (k, n_var) float, decision vectors, within [xl, xu]. F : (k, n_obj) float, their objectives.
+    n_eval : evaluations used (pop_size · n_iter). time : wall time, s. algorithm : its name.
+    options : the algorithm's options dataclass as used.
+    """
+
+    X: np.ndarray
+    F: np.ndarray
+    n_eval: int
+    time: float
+    algorithm: str
+    options: object = None
+
+
+def options_class(algorithm: str):
+    """The frozen options dataclass of an algorithm name (raises `UnknownName`)."""
+    if algorithm not in ALGORITHMS:
+        raise UnknownName("algorithm", algorithm, ALGORITHMS)
+    module, cls = ALGORITHMS[algorithm]
+    return getattr(importlib.import_module(module), cls)
+
+
+def make_options(algorithm: str, options: dict):
+    """Build an algorithm's options from keyword arguments; an unknown name raises `UnknownName`."""
+    cls = options_class(algorithm)
+    known = {f.name for f in dataclasses.fields(cls)}
+    for name in options:
+        if name not in known:
+            raise UnknownName(f"option of {algorithm}", name, known)
+    return cls(**options)
+
+
+def minimize(problem, algorithm: str = "mopso", pop_size: int = 100, n_iter: int = 100, seed=None, **options) -> Result:
+    """Minimise every objective of `problem`; return the final non-dominated set.
+
+    problem : any object with `n_var`, `n_obj`, `xl`, `xu` and `evaluate(X) -> F` (see
+        `cell.moo.problem`), or the name of a built-in problem ("ZDT1", ...).
+    algorithm : "mopso" (default), "nsga2" or "mogwo".
+    pop_size : swarm / population / pack size, >= 2. n_iter : iterations (generations), >= 1; the
+        first is the random initial population, so the budget is exactly pop_size · n_iter evaluations.
+    seed : anything `numpy.random.default_rng` takes; the same seed gives a bit-identical result.
+    options : fields of the algorithm's options dataclass (`MOPSOOptions`, `NSGA2Options`,
+        `MOGWOOptions`); an unknown name raises.
+
+    Raises `ProblemError` (bad bounds, wrong F shape, NaN), `UnknownName`, `InputError` — all `ValueError`.
+    """
+    if isinstance(problem, str):
+        from cell.moo.problems import get_problem
+
+        problem = get_problem(problem)
+    if not isinstance(algorithm, str):
+        raise InputError(f"algorithm must be a name, one of {', '.join(ALGORITHMS)}; got {algorithm!r}")
+    opts = make_options(algorithm, options)
+    pop_size = _int_at_least(pop_size, 2, "pop_size")
+    n_iter = _int_at_least(n_iter, 1, "n_iter")
+    checked = Checked(problem)
+    try:
+        rng = np.random.default_rng(seed)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"seed must be None, an int or a numpy Generator/SeedSequence, got {seed!r}") from exc
+    module = importlib.import_module(ALGORITHMS[algorithm][0])
+    t0 = _time.perf_counter()
+    X, F = module.run(checked, pop_size, n_iter, rng, opts)
+    elapsed = _time.perf_counter() - t0
+    keep = _non_dominated(F)
+    X, F = np.array(X[keep]), np.array(F[keep])
+    X.setflags(write=False)
+    F.setflags(write=False)
+    return Result(X=X, F=F, n_eval=checked.n_eval, time=elapsed, algorithm=algorithm, options=opts)
+
+
+def _int_at_least(value, low: int, name: str) -> int:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise InputError(f"{name} must be an integer >= {low}, got {value!r}")
+    if value < low:
+        raise InputError(f"{name} must be an integer >= {low}, got {value}")
+    return int(value)

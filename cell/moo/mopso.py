@@ -1,0 +1,140 @@
+"""MOPSO — multi-objective particle swarm optimisation (Coello Coello, Pulido & Lechuga 2004).
+
+Each particle i keeps its best position `P[i]` (pbest) and flies with
+
+    v ← w·v + c1·r1·(P − x) + c2·r2·(L − x),    x ← x + v,    r1, r2 ~ U(0, 1) per component,
+
+where the leader L is drawn from the external archive (`GridArchive`) by roulette on hypercube
+density, and w falls linearly from `w_start` = 0.9 to `w_end` = 0.4 over the run (c1 = c2 = 2).
+A component leaving [xl, xu] is put on the bound and its velocity reversed. The mutation operator
+of the paper perturbs one component of a particle by up to ±pm·(xu − xl), with probability
+pm = (1 − t/T)^(1/mutation): the whole swarm early on, rarely at the end. pbest is replaced when the
+new position dominates it, kept when it dominates the new one, and chosen at random otherwise.
+
+`velocity="smpso"` adds the velocity constriction of SMPSO (Nebro et al. 2009): c1, c2 ~ U(1.5, 2.5)
+per particle and step, the constriction factor χ = 2 / (2 − φ − √(φ² − 4φ)) for φ = c1 + c2 > 4
+(else 1) applied to the new velocity, and each component's velocity limited to ±(xu − xl)/2.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from cell.errors import InputError
+from cell.moo.archive import GridArchive
+
+
+@dataclass(frozen=True)
+class MOPSOOptions:
+    """Options of `minimize(..., algorithm="mopso")`; the defaults are the article's and Coello's.
+
+    archive_size : archive capacity, the size of the returned set (None: pop_size).
+    n_div : grid intervals per objective. inflation : grid widening on each side, × range.
+    pressure : leader roulette weight 1/count^pressure (1 = Coello's 10/count).
+    w_start, w_end : inertia weight, linear over the run. c1, c2 : cognitive, social factors.
+    mutation : Coello's mutation rate (pm = (1 − t/T)^(1/mutation)); 0 switches mutation off.
+    velocity : "coello" (the paper's update) or "smpso" (SMPSO's constriction and velocity limit).
+    """
+
+    archive_size: int | None = None
+    n_div: int = 30
+    inflation: float = 0.1
+    pressure: float = 1.0
+    w_start: float = 0.9
+    w_end: float = 0.4
+    c1: float = 2.0
+    c2: float = 2.0
+    mutation: float = 0.5
+    velocity: str = "coello"
+
+    def __post_init__(self):
+        if self.archive_size is not None and int(self.archive_size) < 1:
+            raise InputError(f"archive_size must be a positive integer or None, got {self.archive_size!r}")
+        if int(self.n_div) < 1:
+            raise InputError(f"n_div must be a positive integer, got {self.n_div!r}")
+        if self.inflation < 0:
+            raise InputError(f"inflation must be >= 0, got {self.inflation!r}")
+        if self.mutation < 0:
+            raise InputError(f"mutation must be >= 0, got {self.mutation!r}")
+        if self.velocity not in ("coello", "smpso"):
+            raise InputError(f"velocity must be 'coello' or 'smpso', got {self.velocity!r}")
+
+
+def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: MOPSOOptions):
+    """Swarm of `pop_size` for `n_iter` iterations (the first is the random initialisation).
+
+    problem : a `Checked` problem. Returns the archive's (X, F).
+    """
+    xl, xu = problem.xl, problem.xu
+    span = xu - xl
+    n, d = pop_size, problem.n_var
+    archive = GridArchive(options.archive_size or pop_size, options.n_div, options.inflation, rng)
+
+    x = xl + rng.random((n, d)) * span
+    v = np.zeros((n, d))
+    f = problem.evaluate(x)
+    P, PF = x.copy(), f.copy()
+    archive.update(x, f)
+    smpso = options.velocity == "smpso"
+    vmax = span / 2.0
+    T = max(n_iter - 1, 1)
+    rows = np.arange(n)
+
+    for t in range(1, n_iter):
+        w = options.w_start - (options.w_start - options.w_end) * (t - 1) / max(T - 1, 1)
+        L = archive.X[archive.leaders(n, options.pressure)]
+        r1 = rng.random((n, d))
+        r2 = rng.random((n, d))
+        if smpso:
+            c1 = rng.uniform(1.5, 2.5, (n, 1))
+            c2 = rng.uniform(1.5, 2.5, (n, 1))
+            phi = c1 + c2
+            chi = np.where(phi > 4.0, 2.0 / np.abs(2.0 - phi - np.sqrt(np.maximum(phi * phi - 4.0 * phi, 0.0))), 1.0)
+            v = chi * (w * v + c1 * r1 * (P - x) + c2 * r2 * (L - x))
+            np.clip(v, -vmax, vmax, out=v)
+        else:
+            v = w * v + options.c1 * r1 * (P - x) + options.c2 * r2 * (L - x)
+        x = x + v
+        low, high = x < xl, x > xu
+        out = low | high
+        x = np.where(low, xl, np.where(high, xu, x))
+        v = np.where(out, -v, v)
+
+        if options.mutation > 0:
+            pm = (1.0 - (t - 1) / T) ** (1.0 / options.mutation)
+            hit = rng.random(n) < pm
+            k = int(hit.sum())
+            if k:
+                who = rows[hit]
+                dim = rng.integers(0, d, k)
+                centre = x[who, dim]
+                delta = pm * span[dim]
+                lo = np.maximum(centre - delta, xl[dim])
+                hi = np.minimum(centre + delta, xu[dim])
+                x[who, dim] = lo + rng.random(k) * (hi - lo)
+
+        f = problem.evaluate(x)
+        new_le = (f <= PF).all(axis=1)
+        new_dom = new_le & (f < PF).any(axis=1)
+        old_dom = (PF <= f).all(axis=1) & (PF < f).any(axis=1)
+        _inf_rules(f, PF, new_dom, old_dom)
+        coin = rng.random(n) < 0.5
+        replace = new_dom | (~old_dom & coin)
+        P[replace] = x[replace]
+        PF[replace] = f[replace]
+        archive.update(x, f)
+
+    return archive.X, archive.F
+
+
+def _inf_rules(f: np.ndarray, PF: np.ndarray, new_dom: np.ndarray, old_dom: np.ndarray) -> None:
+    """Degenerate (+inf) points lose against any finite one, in place on the two masks."""
+    f_bad = ~np.isfinite(f).all(axis=1)
+    p_bad = ~np.isfinite(PF).all(axis=1)
+    if f_bad.any() or p_bad.any():
+        new_dom |= ~f_bad & p_bad
+        old_dom |= f_bad & ~p_bad
+        new_dom &= ~(f_bad & ~p_bad)
+        old_dom &= ~(~f_bad & p_bad)

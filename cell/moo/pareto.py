@@ -1,0 +1,193 @@
+"""Pareto dominance: non-dominated filtering, non-dominated sorting (rank), crowding distance.
+
+Every objective is minimised. Point a dominates b when a <= b in every objective and a < b in at
+least one; identical points do not dominate each other. A row holding `+inf` is a degenerate,
+infinitely bad point: it is dominated by every all-finite row (whatever its other entries), and
+such rows are compared with one another only when no finite row exists. NaN and `-inf` are errors.
+
+The functions take `F : (n, n_obj) float` and are exact for any n; small sets use an (n, n)
+dominance matrix, large ones sort-based (two objectives) or chunked comparisons, so the memory
+stays bounded on the tens of thousands of points a grasp planner evaluates.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from cell.errors import InputError
+
+#: Up to this many points one (n, n) dominance matrix is built; beyond it, chunked or sorted.
+_MATRIX_MAX = 1024
+#: Rows compared at once in the chunked path (chunk × n × n_obj booleans at a time).
+_CHUNK = 256
+
+
+def _as_objectives(F, name: str = "F") -> np.ndarray:
+    F = np.asarray(F, dtype=float)
+    if F.ndim == 1:
+        F = F[:, None]
+    if F.ndim != 2:
+        raise InputError(f"{name} must be an (n, n_obj) array of objective values, got shape {F.shape}")
+    if np.isnan(F).any():
+        row = int(np.flatnonzero(np.isnan(F).any(axis=1))[0])
+        raise InputError(f"{name} holds NaN (first in row {row}); objectives must be numbers or +inf")
+    if np.isneginf(F).any():
+        row = int(np.flatnonzero(np.isneginf(F).any(axis=1))[0])
+        raise InputError(f"{name} holds -inf (first in row {row}); objectives must be finite or +inf")
+    return F
+
+
+def dominance_matrix(F: np.ndarray) -> np.ndarray:
+    """`D[i, j]` is True when point i dominates point j (plain Pareto dominance, finite F).
+
+    F : (n, n_obj) float. Returns (n, n) bool. Memory is n² · n_obj booleans: for small sets.
+    """
+    le = (F[:, None, :] <= F[None, :, :]).all(axis=2)
+    lt = (F[:, None, :] < F[None, :, :]).any(axis=2)
+    return le & lt
+
+
+def _nd_finite(F: np.ndarray) -> np.ndarray:
+    """Non-dominated mask of a (n, m) array under plain dominance (inf compares as a number)."""
+    n, m = F.shape
+    if n <= 1:
+        return np.ones(n, dtype=bool)
+    if m == 1:
+        return F[:, 0] == F[:, 0].min()
+    if m == 2:
+        order = np.lexsort((F[:, 1], F[:, 0]))  # by f1, then f2
+        S = F[order]
+        first = np.ones(n, dtype=bool)  # first of each run of identical rows
+        first[1:] = (S[1:] != S[:-1]).any(axis=1)
+        U = S[first]
+        prev_min = np.empty(len(U))
+        prev_min[0] = np.inf
+        if len(U) > 1:
+            prev_min[1:] = np.minimum.accumulate(U[:-1, 1])
+        keep_u = U[:, 1] < prev_min  # rows are unique, so an equal f2 earlier means dominated
+        keep_sorted = keep_u[np.cumsum(first) - 1]
+        mask = np.empty(n, dtype=bool)
+        mask[order] = keep_sorted
+        return mask
+    if n <= _MATRIX_MAX:
+        return ~dominance_matrix(F).any(axis=0)
+    mask = np.empty(n, dtype=bool)
+    for start in range(0, n, _CHUNK):
+        B = F[start : start + _CHUNK]
+        le = (F[:, None, :] <= B[None, :, :]).all(axis=2)
+        lt = (F[:, None, :] < B[None, :, :]).any(axis=2)
+        mask[start : start + _CHUNK] = ~(le & lt).any(axis=0)
+    return mask
+
+
+def non_dominated(F) -> np.ndarray:
+    """Mask of the non-dominated rows of `F`.
+
+    F : (n, n_obj) float (a 1-D array is one objective). Returns (n,) bool, True where no other row
+    dominates the row. Identical rows are all kept. Rows holding +inf are kept only if every row
+    holds +inf. Raises `InputError` on NaN or -inf.
+    """
+    F = _as_objectives(F)
+    return _non_dominated(F)
+
+
+def _non_dominated(F: np.ndarray) -> np.ndarray:
+    finite = np.isfinite(F).all(axis=1)
+    if finite.all():
+        return _nd_finite(F)
+    mask = np.zeros(len(F), dtype=bool)
+    if finite.any():
+        mask[finite] = _nd_finite(F[finite])
+    else:
+        mask[:] = _nd_finite(F)
+    return mask
+
+
+def _rank_finite(F: np.ndarray) -> np.ndarray:
+    n = len(F)
+    rank = np.full(n, -1, dtype=np.int64)
+    if n == 0:
+        return rank
+    if n <= _MATRIX_MAX and F.shape[1] > 2:
+        D = dominance_matrix(F)
+        count = D.sum(axis=0)
+        front = np.flatnonzero(count == 0)
+        k = 0
+        while front.size:
+            rank[front] = k
+            count = count - D[front].sum(axis=0)
+            count[rank >= 0] = -1
+            front = np.flatnonzero(count == 0)
+            k += 1
+        return rank
+    remaining = np.arange(n)
+    k = 0
+    while remaining.size:
+        nd = _nd_finite(F[remaining])
+        rank[remaining[nd]] = k
+        remaining = remaining[~nd]
+        k += 1
+    return rank
+
+
+def non_dominated_rank(F) -> np.ndarray:
+    """Non-dominated sorting: the index of each row's front (0 = the non-dominated set).
+
+    F : (n, n_obj) float. Returns (n,) int64. Front k+1 is the non-dominated set once fronts 0..k
+    are removed. Rows holding +inf come after every finite row (their fronts are numbered on from
+    the last finite one). Raises `InputError` on NaN or -inf.
+    """
+    F = _as_objectives(F)
+    return _non_dominated_rank(F)
+
+
+def _non_dominated_rank(F: np.ndarray) -> np.ndarray:
+    finite = np.isfinite(F).all(axis=1)
+    if finite.all():
+        return _rank_finite(F)
+    rank = np.empty(len(F), dtype=np.int64)
+    offset = 0
+    if finite.any():
+        rank[finite] = _rank_finite(F[finite])
+        offset = int(rank[finite].max()) + 1
+    rank[~finite] = _rank_finite(F[~finite]) + offset
+    return rank
+
+
+def crowding_distance(F, groups=None) -> np.ndarray:
+    """Crowding distance of Deb et al. (2002), computed within each group (front) separately.
+
+    F : (n, n_obj) float, finite. groups : (n,) int labels (e.g. ranks) or None (one group).
+    Returns (n,) float: for each objective, the gap between a point's two neighbours in that
+    objective divided by the group's range in it, summed over objectives; the first and last point
+    of a group in any objective (and every point of a group of ≤ 2) get +inf. An objective with
+    zero range in a group adds nothing.
+    """
+    F = np.asarray(F, dtype=float)
+    n, m = F.shape
+    groups = np.zeros(n, dtype=np.int64) if groups is None else np.asarray(groups)
+    dist = np.zeros(n)
+    if n == 0:
+        return dist
+    for j in range(m):
+        order = np.lexsort((F[:, j], groups))
+        g = groups[order]
+        f = F[order, j]
+        start = np.ones(n, dtype=bool)
+        start[1:] = g[1:] != g[:-1]
+        end = np.ones(n, dtype=bool)
+        end[:-1] = g[1:] != g[:-1]
+        # group ranges: last minus first value of each group, spread to members
+        gid = np.cumsum(start) - 1
+        lo = f[start][gid]
+        hi = f[end][gid]
+        span = hi - lo
+        gap = np.zeros(n)
+        inner = ~(start | end)
+        idx = np.flatnonzero(inner)
+        gap[idx] = f[idx + 1] - f[idx - 1]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            contrib = np.where(span > 0, gap / np.where(span > 0, span, 1.0), 0.0)
+        contrib[start | end] = np.inf
+        dist[order] += contrib
+    return dist

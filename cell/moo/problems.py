@@ -1,0 +1,231 @@
+"""Built-in test problems, with the bounds of Deb et al. (2002, NSGA-II paper, Table I).
+
+SCH, KUR, FON, ZDT1, ZDT2, ZDT3, ZDT4, ZDT6. Each gives its true Pareto front `pareto_front(n)`,
+(n, n_obj) float, n points spread evenly along the front (by arc length in objective space, gaps
+between disconnected pieces excluded): analytic where it exists; KUR's is numerical (see `KUR`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from cell.errors import InputError, UnknownName
+from cell.moo.problem import Problem
+
+#: Points of the dense curve the fronts are resampled from.
+_DENSE = 20001
+
+
+def resample_front(P: np.ndarray, n: int) -> np.ndarray:
+    """n points of a dense front P (sorted along the curve), evenly spaced by arc length.
+
+    Steps longer than 50× the median step are gaps between pieces and count as zero length; the
+    points returned are rows of P (nearest by arc length), so each lies exactly on the front.
+    """
+    n = int(n)
+    if n < 1:
+        raise InputError(f"n must be a positive number of front points, got {n}")
+    step = np.linalg.norm(np.diff(P, axis=0), axis=1)
+    step[step > 50 * np.median(step)] = 0.0
+    s = np.concatenate([[0.0], np.cumsum(step)])
+    if n == 1:
+        return P[[0]].copy()
+    targets = np.linspace(0.0, s[-1], n)
+    idx = np.clip(np.searchsorted(s, targets), 0, len(P) - 1)
+    prev = np.clip(idx - 1, 0, len(P) - 1)
+    idx = np.where(np.abs(s[prev] - targets) < np.abs(s[idx] - targets), prev, idx)
+    return P[idx].copy()
+
+
+def _nd_curve(F: np.ndarray) -> np.ndarray:
+    """The non-dominated part of a dense two-objective curve, sorted by f1."""
+    from cell.moo.pareto import non_dominated
+
+    F = F[non_dominated(F)]
+    return F[np.argsort(F[:, 0], kind="stable")]
+
+
+class SCH(Problem):
+    """Schaffer's problem: f1 = x², f2 = (x − 2)², x ∈ [−10³, 10³]. Front: x ∈ [0, 2]."""
+
+    name = "SCH"
+
+    def __init__(self):
+        super().__init__(1, 2, -1e3, 1e3)
+
+    def _evaluate(self, X):
+        x = X[:, 0]
+        return np.column_stack([x**2, (x - 2.0) ** 2])
+
+    def pareto_front(self, n: int = 1000) -> np.ndarray:
+        x = np.linspace(0.0, 2.0, _DENSE)
+        return resample_front(np.column_stack([x**2, (x - 2.0) ** 2]), n)
+
+
+class FON(Problem):
+    """Fonseca–Fleming: fᵢ = 1 − exp(−Σⱼ (xⱼ ∓ 1/√3)²), 3 variables in [−4, 4].
+
+    Front: x₁ = x₂ = x₃ = t, t ∈ [−1/√3, 1/√3].
+    """
+
+    name = "FON"
+
+    def __init__(self):
+        super().__init__(3, 2, -4.0, 4.0)
+
+    def _evaluate(self, X):
+        a = 1.0 / np.sqrt(3.0)
+        return np.column_stack(
+            [1.0 - np.exp(-((X - a) ** 2).sum(axis=1)), 1.0 - np.exp(-((X + a) ** 2).sum(axis=1))]
+        )
+
+    def pareto_front(self, n: int = 1000) -> np.ndarray:
+        a = 1.0 / np.sqrt(3.0)
+        t = np.linspace(-a, a, _DENSE)
+        X = np.repeat(t[:, None], 3, axis=1)
+        return resample_front(self._evaluate(X)[::-1], n)
+
+
+class KUR(Problem):
+    """Kursawe: f1 = Σ_{i<3} −10 exp(−0.2 √(xᵢ² + xᵢ₊₁²)), f2 = Σ |xᵢ|^0.8 + 5 sin(xᵢ³), x ∈ [−5, 5]³.
+
+    Its front has no closed form and is disconnected (an isolated point at x = 0 and three pieces).
+    `pareto_front` is numerical: `kur_front.X` holds decision vectors found by long NSGA-II runs and
+    refined (see that module for how); their objective values are recomputed here, filtered to the
+    non-dominated ones and resampled by arc length.
+    """
+
+    name = "KUR"
+
+    def __init__(self):
+        super().__init__(3, 2, -5.0, 5.0)
+
+    def _evaluate(self, X):
+        r = np.sqrt(X[:, :-1] ** 2 + X[:, 1:] ** 2)
+        f1 = (-10.0 * np.exp(-0.2 * r)).sum(axis=1)
+        f2 = (np.abs(X) ** 0.8 + 5.0 * np.sin(X**3)).sum(axis=1)
+        return np.column_stack([f1, f2])
+
+    def pareto_front(self, n: int = 1000) -> np.ndarray:
+        from cell.moo import kur_front
+
+        return resample_front(_nd_curve(self._evaluate(np.asarray(kur_front.X))), n)
+
+
+class _ZDT(Problem):
+    """Zitzler–Deb–Thiele problems: f1 = f1(x₁), f2 = g·h(f1, g), front at g = 1."""
+
+    def __init__(self, n_var: int, xl=0.0, xu=1.0):
+        super().__init__(n_var, 2, xl, xu)
+
+    def _g(self, X):
+        return 1.0 + 9.0 * X[:, 1:].sum(axis=1) / (self.n_var - 1)
+
+    def _f1(self, X):
+        return X[:, 0]
+
+    def _evaluate(self, X):
+        f1 = self._f1(X)
+        g = self._g(X)
+        return np.column_stack([f1, g * self._h(f1, g)])
+
+    def _front_f1(self):
+        return np.linspace(0.0, 1.0, _DENSE)
+
+    def pareto_front(self, n: int = 1000) -> np.ndarray:
+        f1 = self._front_f1()
+        P = np.column_stack([f1, self._h(f1, np.ones_like(f1))])
+        return resample_front(_nd_curve(P), n)
+
+
+class ZDT1(_ZDT):
+    """ZDT1: 30 variables in [0, 1], g = 1 + 9 Σ_{i≥2} xᵢ/(n−1), h = 1 − √(f1/g). Front f2 = 1 − √f1."""
+
+    name = "ZDT1"
+
+    def __init__(self, n_var: int = 30):
+        super().__init__(n_var)
+
+    def _h(self, f1, g):
+        return 1.0 - np.sqrt(f1 / g)
+
+
+class ZDT2(_ZDT):
+    """ZDT2: as ZDT1 with h = 1 − (f1/g)². Front f2 = 1 − f1² (non-convex)."""
+
+    name = "ZDT2"
+
+    def __init__(self, n_var: int = 30):
+        super().__init__(n_var)
+
+    def _h(self, f1, g):
+        return 1.0 - (f1 / g) ** 2
+
+
+class ZDT3(_ZDT):
+    """ZDT3: as ZDT1 with h = 1 − √(f1/g) − (f1/g) sin(10π f1). Front: five disconnected pieces."""
+
+    name = "ZDT3"
+
+    def __init__(self, n_var: int = 30):
+        super().__init__(n_var)
+
+    def _h(self, f1, g):
+        return 1.0 - np.sqrt(f1 / g) - (f1 / g) * np.sin(10.0 * np.pi * f1)
+
+    def _front_f1(self):
+        return np.linspace(0.0, 0.852, 200001)
+
+
+class ZDT4(_ZDT):
+    """ZDT4: 10 variables, x₁ ∈ [0, 1], others in [−5, 5], g = 1 + 10(n−1) + Σ (xᵢ² − 10 cos 4πxᵢ).
+
+    Multimodal (21⁹ local fronts). Front as ZDT1: f2 = 1 − √f1.
+    """
+
+    name = "ZDT4"
+
+    def __init__(self, n_var: int = 10):
+        super().__init__(n_var, np.r_[0.0, np.full(n_var - 1, -5.0)], np.r_[1.0, np.full(n_var - 1, 5.0)])
+
+    def _g(self, X):
+        Y = X[:, 1:]
+        return 1.0 + 10.0 * (self.n_var - 1) + (Y**2 - 10.0 * np.cos(4.0 * np.pi * Y)).sum(axis=1)
+
+    def _h(self, f1, g):
+        return 1.0 - np.sqrt(f1 / g)
+
+
+class ZDT6(_ZDT):
+    """ZDT6: 10 variables in [0, 1], f1 = 1 − exp(−4x₁) sin⁶(6πx₁), g = 1 + 9 (Σ_{i≥2} xᵢ/9)^0.25,
+    h = 1 − (f1/g)². Front f2 = 1 − f1², f1 ∈ [0.2807753191, 1] (non-uniform density along it).
+    """
+
+    name = "ZDT6"
+
+    def __init__(self, n_var: int = 10):
+        super().__init__(n_var)
+
+    def _f1(self, X):
+        x = X[:, 0]
+        return 1.0 - np.exp(-4.0 * x) * np.sin(6.0 * np.pi * x) ** 6
+
+    def _g(self, X):
+        return 1.0 + 9.0 * (X[:, 1:].sum(axis=1) / (self.n_var - 1)) ** 0.25
+
+    def _h(self, f1, g):
+        return 1.0 - (f1 / g) ** 2
+
+    def _front_f1(self):
+        return np.linspace(0.2807753191, 1.0, _DENSE)
+
+
+PROBLEMS = {cls.name: cls for cls in (SCH, KUR, FON, ZDT1, ZDT2, ZDT3, ZDT4, ZDT6)}
+
+
+def get_problem(name: str) -> Problem:
+    """A built-in problem by name (case-insensitive): SCH, KUR, FON, ZDT1, ZDT2, ZDT3, ZDT4, ZDT6."""
+    key = str(name).upper()
+    if key not in PROBLEMS:
+        raise UnknownName("problem", name, PROBLEMS)
+    return PROBLEMS[key]()
