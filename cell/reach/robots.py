@@ -32,6 +32,7 @@ import fnmatch
 import functools
 import importlib.metadata
 import importlib.resources
+import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -148,6 +149,9 @@ def load_robot(path) -> Robot:
                          f"{approach} must be orthogonal unit 3-vectors")
     finger_q = np.array([_joint_q(model, j) for j in spec["finger_joints"]], dtype=int)
     arm_q = np.setdiff1d(np.arange(model.nq), finger_q)
+    if np.any(arm_q != np.arange(arm_q.size)):
+        raise RobotError(f"robot {spec['name']!r}: the arm joints must come first in q, before the "
+                         f"finger joints {spec['finger_joints']}")
     fingers = tuple(i for i, g in enumerate(collision_model.geometryObjects)
                     if any(fnmatch.fnmatchcase(g.name, p) for p in spec["finger_geometries"]))
     if not fingers:
@@ -165,14 +169,25 @@ def check_base_pose(base_pose) -> np.ndarray:
     if isinstance(base_pose, pin.SE3):
         base_pose = base_pose.homogeneous
     M = np.asarray(base_pose, dtype=float)
-    if M.shape != (4, 4) or not np.all(np.isfinite(M)):
-        raise RobotError(f"base_pose must be a finite 4x4 rigid transform, got shape {M.shape}")
-    R = M[:3, :3]
-    if not np.allclose(M[3], [0, 0, 0, 1], atol=RIGID_TOL) or \
-            not np.allclose(R.T @ R, np.eye(3), atol=RIGID_TOL) or np.linalg.det(R) < 0:
-        raise RobotError(f"base_pose is not a rigid transform (rotation must be orthonormal with "
-                         f"det +1, last row 0 0 0 1):\n{M}")
+    if M.shape != (4, 4) or rigid_error(M) > RIGID_TOL:
+        raise RobotError(f"base_pose must be a finite 4x4 rigid transform (rotation orthonormal with "
+                         f"det +1, last row 0 0 0 1), got:\n{M}")
     return M
+
+
+def rigid_error(M: np.ndarray) -> float:
+    """How far a (4, 4) array is from a rigid transform: max |RᵀR − I|, |last row − (0 0 0 1)|;
+    inf if it holds NaN/inf or a reflection."""
+    R = M[:3, :3]
+    error = max(abs(R.T @ R - _EYE3).max(), abs(M[3] - _LAST_ROW).max())
+    triple = R[0, 0] * (R[1, 1] * R[2, 2] - R[1, 2] * R[2, 1]) \
+        - R[0, 1] * (R[1, 0] * R[2, 2] - R[1, 2] * R[2, 0]) \
+        + R[0, 2] * (R[1, 0] * R[2, 1] - R[1, 1] * R[2, 0])
+    finite = error == error and math.isfinite(M[:3, 3].sum())
+    return float(error) if triple > 0 and finite else math.inf
+
+
+_EYE3, _LAST_ROW = np.eye(3), np.array([0.0, 0.0, 0.0, 1.0])
 
 
 def _erd_share() -> Path:

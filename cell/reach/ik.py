@@ -1,0 +1,233 @@
+"""Inverse kinematics of the TCP frame: Levenberg–Marquardt on the SE(3) log error, with restarts.
+
+`solve(robot, oMtarget)` returns the first solution found; `branches(robot, oMtarget)` yields
+distinct solutions (elbow up/down, wrist flips) one at a time, for the collision filter to try.
+Targets are TCP poses in the robot's base frame (the Pinocchio universe), m and rad.
+
+Each attempt iterates q ← clip(q + dq) with dq = −(JᵀJ + λI)⁻¹ Jᵀe, where e = log6(oMtargetᵀ · oMtcp(q))
+and J = Jlog6 · (frame Jacobian in the TCP frame), over the arm joints only (the jaws stay put).
+The damping λ = ½‖e‖² + `damping` follows Sugihara (2011), "Solvability-unconcerned inverse
+kinematics by the Levenberg–Marquardt method": large far from the target, vanishing near it, so the
+step is Gauss–Newton (quadratic) close to a solution. Joint limits are kept at every iteration by
+projecting q onto its box. An attempt that has not converged after `max_iterations`, or is still far
+after `stall_iterations`, restarts from a uniform random q drawn from the one generator made from `seed`.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from scipy.linalg.lapack import dposv
+from scipy.stats import qmc
+
+from cell.errors import InputError
+from cell.reach.robots import RIGID_TOL, Robot, rigid_error
+
+
+@dataclass(frozen=True)
+class IKOptions:
+    """Settings of `solve` and `branches` (m, rad, s).
+
+    `position_tol` (m) and `rotation_tol` (rad) define success. `time_budget` (s) bounds a whole
+    `solve` (all restarts) and each step of `branches`; with `time_budget=None` only `max_restarts`
+    bounds it and the result depends on `seed` alone. `branch_distance` (rad) is the smallest
+    largest-joint difference between two solutions `branches` reports as distinct.
+    """
+
+    position_tol: float = 1e-4
+    rotation_tol: float = 1e-3
+    max_iterations: int = 40
+    stall_iterations: int = 12
+    stall_error: float = 0.05
+    max_restarts: int = 100
+    time_budget: float | None = 5e-3
+    damping: float = 1e-4
+    damping_gain: float = 0.5
+    max_step: float = 0.6
+    branch_distance: float = 0.2
+
+    def __post_init__(self):
+        for name in ("position_tol", "rotation_tol", "damping", "max_step", "branch_distance"):
+            if not getattr(self, name) > 0:
+                raise InputError(f"IKOptions.{name} must be > 0, got {getattr(self, name)}")
+        if self.time_budget is not None and not self.time_budget > 0:
+            raise InputError(f"IKOptions.time_budget must be > 0 s or None, got {self.time_budget}")
+        if self.max_iterations < 1 or self.max_restarts < 0:
+            raise InputError(f"IKOptions needs max_iterations >= 1 and max_restarts >= 0, got "
+                             f"{self.max_iterations}, {self.max_restarts}")
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """An IK outcome: `q` (nq,) within the joint limits (the best one found if `success` is False).
+
+    `position_error` m and `rotation_error` rad between the TCP at `q` and the target;
+    `iterations` counts all iterations over `restarts` + 1 attempts.
+    """
+
+    success: bool
+    q: np.ndarray
+    position_error: float
+    rotation_error: float
+    iterations: int
+    restarts: int
+
+
+def solve(robot: Robot, oMtarget, q0=None, seed=None, options: IKOptions = IKOptions()) -> IKResult:
+    """The TCP at `oMtarget` ((4, 4) array or `pin.SE3`, robot base frame, m).
+
+    Starts from `q0` (default `robot.q_home`), then restarts from random q until success, the time
+    budget or `max_restarts`. Deterministic for a given `seed` (within the time budget).
+    """
+    return next(_search(robot, _target(oMtarget), q0, seed, options, distinct=False))
+
+
+def branches(robot: Robot, oMtarget, q0=None, seed=None,
+             options: IKOptions = IKOptions()) -> Iterator[IKResult]:
+    """Distinct successful IK solutions for one target, lazily: stop iterating when one suits.
+
+    Each `next` spends at most `options.time_budget`; the iterator ends when that budget or
+    `max_restarts` passes without a new solution. Solutions differ pairwise by more than
+    `options.branch_distance` rad in some joint.
+    """
+    return _search(robot, _target(oMtarget), q0, seed, options, distinct=True)
+
+
+def _search(robot, target, q0, seed, options, distinct):
+    """Generator behind `solve` (one result, successful or the best failure) and `branches`."""
+    work = _workspace(robot)
+    target_inv = target.inverse()
+    order = work.nearest(target)
+    if q0 is None:
+        q0 = work.q_home.copy()
+        q0[:work.n_arm], order = order[0], order[1:]
+    else:
+        q0 = _start(robot, q0)
+    rng, found, best, total_iterations, restarts = None, [], None, 0, 0
+    start = time.perf_counter()
+    q = q0
+    while True:
+        result, iterations = work.attempt(target_inv, q, options)
+        total_iterations += iterations
+        if result.success and not any(abs(result.q - f).max() < options.branch_distance
+                                      for f in found):
+            found.append(result.q)
+            yield IKResult(True, result.q, result.position_error, result.rotation_error,
+                           total_iterations, restarts)
+            if not distinct:
+                return
+            start, total_iterations = time.perf_counter(), 0
+        elif best is None or _cost(result) < _cost(best):
+            best = result
+        out_of_time = options.time_budget is not None and \
+            time.perf_counter() - start > options.time_budget
+        if out_of_time or restarts >= options.max_restarts:
+            if not distinct:
+                yield IKResult(False, best.q, best.position_error, best.rotation_error,
+                               total_iterations, restarts)
+            return
+        restarts += 1
+        q = q0.copy()
+        if restarts <= len(order):
+            q[:work.n_arm] = order[restarts - 1]
+        else:
+            rng = np.random.default_rng(seed) if rng is None else rng
+            q[:work.n_arm] = rng.uniform(work.lower, work.upper)
+
+
+class _Workspace:
+    """Per-robot scratch space of the solver: Pinocchio data, arm limits and a seed library.
+
+    The seed library is a fixed table of arm configurations and their TCP poses, the first
+    `library_size` points of an unscrambled Halton sequence over the arm's joint box (no random draw);
+    `nearest` ranks them by ‖p − pt‖² + `rotation_weight`·‖R − Rt‖_F² (m², rotation weighted as
+    if 1 rad ≈ 0.3 m) and restarts begin at the `tries` nearest, nearest first.
+    Not thread-safe: one workspace per robot and process.
+    """
+
+    def __init__(self, robot: Robot, library_size: int = 2048, tries: int = 8,
+                 rotation_weight: float = 0.05):
+        self.model, self.data, self.fid = robot.model, robot.model.createData(), robot.tcp_frame_id
+        self.n_arm = robot.arm_q.size
+        self.lower, self.upper = robot.lower[:self.n_arm].copy(), robot.upper[:self.n_arm].copy()
+        self.q_home, self.eye = np.array(robot.q_home, dtype=float), np.eye(self.n_arm)
+        self.Q = qmc.scale(qmc.Halton(self.n_arm, scramble=False).random(library_size + 1)[1:],
+                           self.lower, self.upper)
+        q, poses = self.q_home.copy(), np.empty((library_size, 4, 4))
+        for i, qa in enumerate(self.Q):
+            q[:self.n_arm] = qa
+            pin.forwardKinematics(self.model, self.data, q)
+            poses[i] = pin.updateFramePlacement(self.model, self.data, self.fid).homogeneous
+        # ‖p − pt‖² + w‖R − Rt‖_F² = |p|² − 2 (p·pt + w R:Rt) + terms equal for every entry.
+        p = poses[:, :3, 3]
+        self.features = np.hstack([p, rotation_weight * poses[:, :3, :3].reshape(-1, 9)])
+        self.offsets = np.einsum("ij,ij->i", p, p)
+        self.tries = tries
+
+    def nearest(self, target: pin.SE3) -> np.ndarray:
+        """(tries, n_arm) library configurations whose TCP poses are nearest `target`, nearest first."""
+        d = self.offsets - 2.0 * (self.features @ np.concatenate(
+            [target.translation, target.rotation.reshape(9)]))
+        best = np.argpartition(d, self.tries)[:self.tries]
+        return self.Q[best[np.argsort(d[best])]]
+
+    def attempt(self, target_inv: pin.SE3, q: np.ndarray, options: IKOptions):
+        """One damped Gauss–Newton descent from q; returns (IKResult with restarts=0, iterations)."""
+        model, data, fid, n = self.model, self.data, self.fid, self.n_arm
+        q = q.copy()
+        qa = q[:n]
+        for iteration in range(options.max_iterations + 1):
+            q[:n] = qa
+            pin.forwardKinematics(model, data, q)
+            tMcur = target_inv * pin.updateFramePlacement(model, data, fid)
+            e = pin.log6(tMcur).vector
+            p = tMcur.translation
+            position_error, rotation_error = math.sqrt(p @ p), math.sqrt(e[3:] @ e[3:])
+            if position_error < options.position_tol and rotation_error < options.rotation_tol:
+                return IKResult(True, q, position_error, rotation_error, 0, 0), iteration
+            if iteration == options.max_iterations or (
+                    iteration == options.stall_iterations and position_error > options.stall_error):
+                break
+            Je = pin.Jlog6(tMcur) @ pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL)[:, :n]
+            damping = options.damping_gain * (e @ e) + options.damping
+            _, dq, _ = dposv(Je.T @ Je + damping * self.eye, Je.T @ e)
+            step = abs(dq).max()
+            if step > options.max_step:
+                dq *= options.max_step / step
+            qa = np.minimum(np.maximum(qa - dq, self.lower), self.upper)
+        return IKResult(False, q, position_error, rotation_error, 0, 0), iteration
+
+
+@functools.cache
+def _workspace(robot: Robot) -> _Workspace:
+    return _Workspace(robot)
+
+
+def _cost(result: IKResult) -> float:
+    return result.position_error + 0.1 * result.rotation_error
+
+
+def _target(oMtarget) -> pin.SE3:
+    if isinstance(oMtarget, pin.SE3):
+        oMtarget = oMtarget.homogeneous
+    M = np.asarray(oMtarget, dtype=float)
+    if M.shape != (4, 4) or rigid_error(M) > RIGID_TOL:
+        raise InputError(f"oMtarget must be a finite (4, 4) rigid transform or pin.SE3 (orthonormal "
+                         f"rotation, det +1, last row 0 0 0 1), got:\n{M}")
+    return pin.SE3(M)
+
+
+def _start(robot: Robot, q0) -> np.ndarray:
+    if q0 is None:
+        return np.array(robot.q_home, dtype=float)
+    q = np.asarray(q0, dtype=float)
+    if q.shape != (robot.model.nq,) or not np.all(np.isfinite(q)):
+        raise InputError(f"q0 must be {robot.model.nq} finite values for robot {robot.name!r}, "
+                         f"got shape {q.shape}")
+    return np.clip(q, robot.lower, robot.upper)
