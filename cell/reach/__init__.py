@@ -2,7 +2,7 @@
 
 `robot(name) -> Robot` (models in the base frame), `frames.grasp_frames` (contacts → TCP poses),
 `ik.solve` / `ik.branches` (Pinocchio IK), `collision.CollisionChecker` (coal, via Pinocchio geometry),
-`human.human_capsules` (the co-carrier's hands and forearms).
+`human.human_body` (the co-carrier's hands and forearms as capsules).
 """
 
 from cell.reach.robots import Robot, check_base_pose, load_robot, robot, robot_names

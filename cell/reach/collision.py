@@ -1,0 +1,189 @@
+"""Collision filter: the robot at q against itself, the object, the person and static obstacles (coal).
+
+A `CollisionChecker` is built once per (robot, base pose, scene): it copies the robot's Pinocchio
+collision model (in the base frame) and adds the world geometry to it, fixed to the universe —
+the object (a trimesh mesh → coal BVH), the person's hands and forearms (`HumanBody` capsules) and
+boxes (`Box`: table, floor, shelves). The pairs checked, each with its kind:
+
+- "self": the robot's SRDF-filtered self-collision pairs;
+- "object": every robot geometry vs the object. Jaw geometries (`Robot.finger_geometries`) are
+  checked at zero margin, all others at `margin`: the fingers may touch the object only at the
+  contact. Give `check` the contact's jaw `width`: the jaws are then opened to
+  min(width + `jaw_gap`, max_opening) so that a finger touching the object means it hits it
+  elsewhere than between the jaws;
+- "human": every robot geometry vs each capsule, at `margin`;
+- "obstacle": every robot geometry vs each box, at `margin`, except the geometries fixed to the
+  robot's base (the base stands on the table or floor).
+
+A coal mesh is a surface, so a link wholly inside the object would look free: when nothing else
+collides, the origins of the robot's geometries are tested for containment in the object mesh
+(`trimesh.Trimesh.contains`, watertight meshes only), reported as kind "object" with `other`
+"<object> (inside)". A link inside the object with its origin outside is not seen.
+
+The checker keeps its Pinocchio data and coal requests between calls (model/data separation);
+it is not thread-safe.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+import pinocchio as pin
+import trimesh
+
+from cell.errors import InputError
+from cell.reach.human import HumanBody
+from cell.reach.robots import Robot, check_base_pose
+
+#: Default clearance between the robot and anything it may not touch, m.
+MARGIN = 0.02
+#: The jaws open this much wider than the contact's width, m.
+JAW_GAP = 0.01
+
+
+@dataclass(frozen=True)
+class Box:
+    """A static box obstacle: `size` (3,) full extents, m; `pose` (4, 4) `oMbox`, world frame."""
+
+    name: str
+    size: tuple[float, float, float]
+    pose: np.ndarray
+
+    def __post_init__(self):
+        size = np.asarray(self.size, dtype=float)
+        if size.shape != (3,) or not np.all(size > 0):
+            raise InputError(f"Box {self.name!r}: size must be 3 positive extents (m), got {self.size}")
+        check_base_pose(self.pose)
+
+
+@dataclass(frozen=True)
+class Collision:
+    """A colliding pair: robot geometry `robot`, the other geometry `other`, and the pair's kind
+    ("self", "object", "human" or "obstacle")."""
+
+    robot: str
+    other: str
+    kind: str
+
+    @property
+    def pair(self) -> tuple[str, str]:
+        return self.robot, self.other
+
+
+class CollisionChecker:
+    """Collision filter of one robot in one scene (see the module docstring for the rules).
+
+    robot : `Robot`; base_pose : (4, 4) `oMbase`, world frame
+    object_mesh : `trimesh.Trimesh` in the world frame (e.g. `GraspObject.mesh`), or None
+    object_name : the object's name in reported pairs
+    human : `HumanBody` (see `cell.reach.human.human_body`), or None
+    obstacles : `Box` sequence; margin, jaw_gap : m
+    """
+
+    def __init__(self, robot: Robot, base_pose=np.eye(4), *, object_mesh: trimesh.Trimesh | None = None,
+                 object_name: str = "object", human: HumanBody | None = None, obstacles=(),
+                 margin: float = MARGIN, jaw_gap: float = JAW_GAP):
+        if not margin >= 0 or not jaw_gap >= 0:
+            raise InputError(f"margin and jaw_gap must be >= 0 m, got {margin}, {jaw_gap}")
+        self.robot, self.margin, self.jaw_gap = robot, margin, jaw_gap
+        self.oMbase = check_base_pose(base_pose)
+        baseMo = pin.SE3(self.oMbase).inverse()
+        gm = robot.collision_model.copy()
+        n_robot = gm.ngeoms
+        kinds = ["self"] * len(gm.collisionPairs)
+        margins = [margin] * len(gm.collisionPairs)
+        on_base = [g.parentJoint == 0 for g in gm.geometryObjects]
+        fingers = set(robot.finger_geometries)
+
+        def add(name, geometry, oMgeom, kind):
+            j = gm.addGeometryObject(pin.GeometryObject(name, 0, baseMo * oMgeom, geometry))
+            for i in range(n_robot):
+                if kind == "obstacle" and on_base[i]:
+                    continue
+                gm.addCollisionPair(pin.CollisionPair(i, j))
+                kinds.append(kind)
+                margins.append(0.0 if kind == "object" and i in fingers else margin)
+
+        self.object_mesh, self.object_name = None, object_name
+        if object_mesh is not None:
+            add(object_name, _bvh(object_mesh), pin.SE3.Identity(), "object")
+            self.object_mesh = object_mesh if object_mesh.is_watertight else None
+        if human is not None:
+            for name, a, b, r in zip(human.names, human.starts, human.ends, human.radii):
+                add(name, *_capsule(a, b, r), "human")
+        for box in obstacles:
+            add(box.name, coal.Box(*np.asarray(box.size, dtype=float)), pin.SE3(
+                np.asarray(box.pose, dtype=float)), "obstacle")
+        self.geometry_model = gm
+        self.geometry_data = pin.GeometryData(gm)
+        for request, m in zip(self.geometry_data.collisionRequests, margins):
+            request.security_margin = m
+        self.kinds = tuple(kinds)
+        self.names = tuple(g.name for g in gm.geometryObjects)
+        self.data = robot.model.createData()
+        self._n_robot = n_robot
+
+    def check(self, q, width: float | None = None, first: bool = False) -> list[Collision]:
+        """Colliding pairs of the robot at q (nq,), empty when free; at most one when `first`.
+
+        width : the contact's jaw width, m — if given the jaws are opened to width + jaw_gap
+        (capped at `max_opening`) before checking; otherwise q's jaw joints are used as they are.
+        """
+        robot = self.robot
+        q = np.asarray(q, dtype=float)
+        if q.shape != (robot.model.nq,) or not np.all(np.isfinite(q)):
+            raise InputError(f"q must be {robot.model.nq} finite values for {robot.name!r}, got "
+                             f"shape {q.shape}")
+        if width is not None:
+            q = robot.with_opening(q, min(width + self.jaw_gap, robot.max_opening))
+        gm, gd = self.geometry_model, self.geometry_data
+        found = []
+        if pin.computeCollisions(robot.model, self.data, gm, gd, q, first):
+            for k, result in enumerate(gd.collisionResults):
+                if result.isCollision():
+                    pair = gm.collisionPairs[k]
+                    found.append(Collision(self.names[pair.first], self.names[pair.second],
+                                           self.kinds[k]))
+                    if first:
+                        break
+        elif self.object_mesh is not None:
+            found = self._inside_object()
+        return found
+
+    def is_free(self, q, width: float | None = None) -> bool:
+        """True when the robot at q collides with nothing (stops at the first collision)."""
+        return not self.check(q, width, first=True)
+
+    def _inside_object(self) -> list[Collision]:
+        placements = self.geometry_data.oMg
+        base = np.array([placements[i].translation for i in range(self._n_robot)])
+        points = base @ self.oMbase[:3, :3].T + self.oMbase[:3, 3]
+        lo, hi = self.object_mesh.bounds
+        near = np.flatnonzero(np.all((points >= lo) & (points <= hi), axis=1))
+        if near.size == 0:
+            return []
+        inside = near[self.object_mesh.contains(points[near])]
+        return [Collision(self.names[i], f"{self.object_name} (inside)", "object") for i in inside]
+
+
+def _bvh(mesh: trimesh.Trimesh) -> coal.BVHModelOBBRSS:
+    bvh = coal.BVHModelOBBRSS()
+    bvh.beginModel(len(mesh.faces), len(mesh.vertices))
+    bvh.addVertices(np.asarray(mesh.vertices, dtype=float))
+    bvh.addTriangles(np.asarray(mesh.faces, dtype=np.int64))
+    bvh.endModel()
+    return bvh
+
+
+def _capsule(a: np.ndarray, b: np.ndarray, radius: float):
+    """A coal capsule (or sphere) from a to b, world frame → (geometry, oMgeom)."""
+    axis = b - a
+    length = float(np.linalg.norm(axis))
+    if length < 1e-9:
+        return coal.Sphere(radius), pin.SE3(np.eye(3), 0.5 * (a + b))
+    z = axis / length
+    x = np.cross(z, [1.0, 0.0, 0.0] if abs(z[0]) < 0.9 else [0.0, 1.0, 0.0])
+    x /= np.linalg.norm(x)
+    return coal.Capsule(radius, length), pin.SE3(np.column_stack([x, np.cross(z, x), z]), 0.5 * (a + b))
