@@ -1,0 +1,190 @@
+"""Robot contact candidates for a parallel-jaw gripper: antipodal surface pairs within the jaws' opening.
+
+How they are made (in the object frame, then placed in the world by the object's pose):
+
+1. Entry points are sampled on the surface, area-weighted, about one per `spacing`² (default 2 cm
+   spacing, so ~6 500 samples on the table), with a `numpy.random.Generator` from `seed`. Only faces
+   whose outward normal n has n·c > 0 for a fixed generic direction c are sampled: the opposite face of
+   a pair would give the same grasp with the axis reversed.
+2. From each entry point a ray goes inward along −n; where it leaves the object is the exit point.
+   The pair is antipodal when the exit face's normal is within `antipodal_angle` of −(−n) = n's
+   opposite (flat pads squeeze along a line inside both friction cones) and the jaw width
+   |exit − entry| lies in [`MIN_WIDTH`, `max_opening`].
+3. The fingers must reach round the feature: from the midpoint, 8 rays perpendicular to the closing
+   axis look for the nearest way out; it must be within `finger_depth` (default 4 cm). Its reverse is
+   the approach direction. This keeps a table top's rim (not its middle), legs, rails, plank edges.
+4. Candidates whose contact point is closer than `clearance` (default 0.15 m) to a hand are dropped.
+
+Steps 1–3 depend on the object only and are cached in memory per (mesh, settings); step 4 is per call.
+The built-ins give about: table 1 100, chair 1 200, crate 900, plank 500, stool 700 candidates.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import hashlib
+
+import numpy as np
+import trimesh
+
+from cell.contact.hands import Hands, check_hands
+from cell.errors import GraspSettingsError, NoCandidates
+
+#: Narrowest jaw width accepted, m: thinner slivers are mesh artefacts, not graspable features.
+MIN_WIDTH = 0.002
+#: Ray origins are moved this far (m) off the surface so a ray does not hit the face it starts on.
+RAY_OFFSET = 1e-6
+#: Faces with n·SIDE > 0 are sampled (step 1); generic so no axis-aligned face is orthogonal to it.
+SIDE = np.array([0.5773, 0.5774, 0.5775]) / np.linalg.norm([0.5773, 0.5774, 0.5775])
+#: Number of perpendicular directions tried for the fingers' approach (step 3).
+N_APPROACH = 8
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Candidates:
+    """Robot contact candidates, world frame, m.
+
+    points : (n, 3) float, contact point midway between the jaws
+    normals : (n, 3) float, outward unit surface normal at the entry point
+    axes : (n, 3) float, unit closing axis, from the entry point to the exit point
+    widths : (n,) float, jaw width needed, m
+    approaches : (n, 3) float, unit direction the gripper moves along to reach the contact
+        (perpendicular to the axis, pointing from outside into the feature)
+    """
+
+    points: np.ndarray
+    normals: np.ndarray
+    axes: np.ndarray
+    widths: np.ndarray
+    approaches: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.widths)
+
+    def take(self, index) -> "Candidates":
+        """The candidates at `index` (int array or boolean mask)."""
+        return Candidates(*(_frozen(getattr(self, f.name)[index]) for f in dataclasses.fields(self)))
+
+
+def generate_candidates(obj, hands, *, max_opening=0.08, clearance=0.15, finger_depth=0.04,
+                        spacing=0.02, antipodal_angle=np.radians(15.0), seed=0) -> Candidates:
+    """Antipodal robot contacts on `obj` (a `GraspObject`) at least `clearance` from both hands.
+
+    hands : `Hands` or (2, 3) array, m, world frame (checked by `check_hands`)
+    max_opening : m, the gripper's largest jaw opening; finger_depth : m, how far the fingers reach
+    clearance : m, smallest distance from a contact point to either hand
+    spacing : m, mean distance between sampled entry points; antipodal_angle : rad
+    seed : seed of the sampling generator (the candidate set is cached per object and settings)
+    Raises `NoCandidates` saying whether no feature fits the opening or the hands' clearance took them all.
+    """
+    hands = hands if isinstance(hands, Hands) else check_hands(obj, hands)
+    for name, value in (("max_opening", max_opening), ("finger_depth", finger_depth), ("spacing", spacing)):
+        _check_positive(name, value)
+    if not np.isfinite(clearance) or clearance < 0.0:
+        raise GraspSettingsError(f"clearance: {clearance} m; expected a finite distance >= 0 m")
+    if not 0.0 <= antipodal_angle < np.pi / 2:
+        raise GraspSettingsError(f"antipodal_angle: {antipodal_angle} rad; expected in [0, pi/2)")
+    objMo = np.linalg.inv(obj.pose)
+    mesh = obj.mesh.copy()
+    mesh.apply_transform(objMo)
+    objcand = _antipodal(_MeshKey(mesh), float(max_opening), float(finger_depth), float(spacing),
+                         float(antipodal_angle), seed)
+    if len(objcand) == 0:
+        raise NoCandidates(f"object {obj.name!r} has no antipodal feature the gripper can take: none is "
+                           f"thinner than max_opening {max_opening} m within finger_depth {finger_depth} m "
+                           "of an edge; use a gripper with a wider opening or longer fingers")
+    cand = _placed(objcand, obj.pose)
+    near = np.linalg.norm(cand.points[:, None, :] - hands.points[None], axis=2).min(axis=1)
+    keep = near >= clearance
+    if not keep.any():
+        raise NoCandidates(f"all {len(cand)} candidates on {obj.name!r} lie within clearance {clearance} m "
+                           f"of a hand (farthest at {near.max():.3f} m); reduce clearance")
+    return cand.take(keep)
+
+
+def to_object_frame(obj, points) -> np.ndarray:
+    """World points (n, 3), m, expressed in `obj`'s object frame (objMo · p)."""
+    objMo = np.linalg.inv(obj.pose)
+    return np.asarray(points, dtype=float) @ objMo[:3, :3].T + objMo[:3, 3]
+
+
+class _MeshKey:
+    """Hashes a mesh by its vertices and faces so the candidate cache can key on it."""
+
+    def __init__(self, mesh: trimesh.Trimesh):
+        self.mesh = mesh
+        self.digest = hashlib.blake2b(np.ascontiguousarray(mesh.vertices).tobytes()
+                                      + np.ascontiguousarray(mesh.faces).tobytes()).digest()
+
+    def __hash__(self):
+        return hash(self.digest)
+
+    def __eq__(self, other):
+        return isinstance(other, _MeshKey) and self.digest == other.digest
+
+
+@functools.lru_cache(maxsize=32)
+def _antipodal(key: _MeshKey, max_opening, finger_depth, spacing, antipodal_angle, seed) -> Candidates:
+    mesh = key.mesh
+    rng = np.random.default_rng(seed)
+    side = mesh.face_normals @ SIDE > 0.0
+    weight = mesh.area_faces * side
+    count = max(1, int(np.ceil(weight.sum() / spacing**2)))
+    entry, face = trimesh.sample.sample_surface(mesh, count, face_weight=weight, seed=rng)
+    normal = mesh.face_normals[face]
+    exit_, exit_normal, hit = _first_hit(mesh, entry - RAY_OFFSET * normal, -normal)
+    width = np.linalg.norm(exit_ - entry, axis=1)
+    ok = hit & (width >= MIN_WIDTH) & (width <= max_opening)
+    ok &= np.einsum("ij,ij->i", exit_normal, normal) <= -np.cos(antipodal_angle)
+    entry, normal, exit_, width = entry[ok], normal[ok], exit_[ok], width[ok]
+    axis = (exit_ - entry) / width[:, None]
+    mid = 0.5 * (entry + exit_)
+    approach, reach = _approach(mesh, mid, axis)
+    ok = reach <= finger_depth
+    return Candidates(*(_frozen(a[ok]) for a in (mid, normal, axis, width, approach)))
+
+
+def _approach(mesh, mid: np.ndarray, axis: np.ndarray):
+    """For each midpoint: the approach direction (n, 3) and the distance (n,) to the nearest way out."""
+    u = np.cross(axis, np.where(np.abs(axis[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]]))
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    v = np.cross(axis, u)
+    angle = 2 * np.pi * np.arange(N_APPROACH) / N_APPROACH
+    out = np.cos(angle)[None, :, None] * u[:, None] + np.sin(angle)[None, :, None] * v[:, None]  # (n, k, 3)
+    origins = np.repeat(mid, N_APPROACH, axis=0)
+    location, _, hit = _first_hit(mesh, origins, out.reshape(-1, 3))
+    distance = np.where(hit, np.linalg.norm(location - origins, axis=1), np.inf).reshape(-1, N_APPROACH)
+    best = distance.argmin(axis=1)
+    rows = np.arange(len(mid))
+    return -out[rows, best], distance[rows, best]
+
+
+def _first_hit(mesh, origins: np.ndarray, directions: np.ndarray):
+    """First intersection of each ray: location (n, 3), hit face normal (n, 3), hit mask (n,)."""
+    location = np.zeros_like(origins)
+    normal = np.zeros_like(origins)
+    hit = np.zeros(len(origins), dtype=bool)
+    if len(origins) == 0:
+        return location, normal, hit
+    loc, ray, tri = mesh.ray.intersects_location(origins, directions, multiple_hits=False)
+    location[ray], normal[ray], hit[ray] = loc, mesh.face_normals[tri], True
+    return location, normal, hit
+
+
+def _placed(cand: Candidates, oMobj: np.ndarray) -> Candidates:
+    R, p = oMobj[:3, :3], oMobj[:3, 3]
+    return Candidates(points=_frozen(cand.points @ R.T + p), normals=_frozen(cand.normals @ R.T),
+                      axes=_frozen(cand.axes @ R.T), widths=cand.widths,
+                      approaches=_frozen(cand.approaches @ R.T))
+
+
+def _check_positive(name: str, value) -> None:
+    if not np.isfinite(value) or value <= 0.0:
+        raise GraspSettingsError(f"{name}: {value} m; expected a finite length > 0 m")
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a = np.array(a, dtype=float)
+    a.flags.writeable = False
+    return a
