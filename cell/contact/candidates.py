@@ -11,8 +11,10 @@ How they are made (in the object frame, then placed in the world by the object's
    opposite (flat pads squeeze along a line inside both friction cones) and the jaw width
    |exit − entry| lies in [`MIN_WIDTH`, `max_opening`].
 3. The fingers must reach round the feature: from the midpoint, 8 rays perpendicular to the closing
-   axis look for the nearest way out; it must be within `finger_depth` (default 4 cm). Its reverse is
-   the approach direction. This keeps a table top's rim (not its middle), legs, rails, plank edges.
+   axis look for the nearest way out; it must be within `finger_depth` (default 4 cm), and along it
+   the two jaws' paths (rays from just outside both contacts) must stay free up to that edge plus
+   `JAW_MARGIN`. Its reverse is the approach direction. This keeps a table top's rim (not its middle
+   nor where a leg joins), legs, rails, plank edges, a crate's top rim.
 4. Candidates whose contact point is closer than `clearance` (default 0.15 m) to a hand are dropped.
 
 Steps 1–3 depend on the object only and are cached in memory per (mesh, settings); step 4 is per call.
@@ -39,6 +41,8 @@ RAY_OFFSET = 1e-6
 SIDE = np.array([0.5773, 0.5774, 0.5775]) / np.linalg.norm([0.5773, 0.5774, 0.5775])
 #: Number of perpendicular directions tried for the fingers' approach (step 3).
 N_APPROACH = 8
+#: The jaws' paths must be free this far (m) beyond the feature's edge (step 3).
+JAW_MARGIN = 0.005
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -141,7 +145,8 @@ def _antipodal(key: _MeshKey, max_opening, finger_depth, spacing, antipodal_angl
     axis = (exit_ - entry) / width[:, None]
     mid = 0.5 * (entry + exit_)
     approach, reach = _approach(mesh, mid, axis)
-    ok = reach <= finger_depth
+    ok = (reach <= finger_depth) & _jaws_free(mesh, entry + RAY_OFFSET * normal, exit_ + RAY_OFFSET * axis,
+                                              -approach, reach)
     return Candidates(*(_frozen(a[ok]) for a in (mid, normal, axis, width, approach)))
 
 
@@ -158,6 +163,17 @@ def _approach(mesh, mid: np.ndarray, axis: np.ndarray):
     best = distance.argmin(axis=1)
     rows = np.arange(len(mid))
     return -out[rows, best], distance[rows, best]
+
+
+def _jaws_free(mesh, pad_entry: np.ndarray, pad_exit: np.ndarray, out: np.ndarray, reach: np.ndarray):
+    """Whether both jaws can slide in along −`out` over `reach` (+ `JAW_MARGIN`) without meeting the object.
+
+    pad_entry, pad_exit : (n, 3) points just outside the surface where the jaws touch; out : (n, 3).
+    """
+    origins = np.vstack([pad_entry, pad_exit])
+    location, _, hit = _first_hit(mesh, origins, np.vstack([out, out]))
+    distance = np.where(hit, np.linalg.norm(location - origins, axis=1), np.inf).reshape(2, -1)
+    return (distance > reach + JAW_MARGIN).all(axis=0)
 
 
 def _first_hit(mesh, origins: np.ndarray, directions: np.ndarray):
