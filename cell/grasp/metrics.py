@@ -12,6 +12,8 @@ import itertools
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
+from cell.errors import InputError
+
 #: Gravity, m/s², world frame (z up).
 GRAVITY = np.array([0.0, 0.0, -9.81])
 #: A triangle whose doubled area is below this fraction of its longest edge squared is collinear.
@@ -120,7 +122,7 @@ def ferrari_canny(contacts, normals, com, *, mu=0.5, n_edges=8, torque_scale=Non
     c = np.asarray(contacts, dtype=float)
     n = np.asarray(normals, dtype=float)
     if c.ndim != 3 or c.shape[2] != 3 or n.shape != c.shape:
-        raise ValueError(f"contacts {c.shape} and normals {n.shape} must both be (n, c, 3)")
+        raise InputError(f"contacts {c.shape} and normals {n.shape} must both be (n, c, 3)")
     r = c - np.asarray(com, dtype=float)
     scale = np.linalg.norm(r, axis=2).max(axis=1) if torque_scale is None else np.full(len(c), torque_scale)
     t1 = np.cross(n, np.where(np.abs(n[..., :1]) < 0.9, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]))
@@ -145,12 +147,12 @@ def _hull_epsilon(w: np.ndarray) -> float:
 def _hands(hands) -> np.ndarray:
     h = np.asarray(hands, dtype=float)
     if h.shape != (2, 3):
-        raise ValueError(f"hands: shape {h.shape}; expected (2, 3), m, world frame")
+        raise InputError(f"hands: shape {h.shape}; expected (2, 3), m, world frame")
     return h
 
 
 def _points(points) -> np.ndarray:
     p = np.asarray(points, dtype=float)
     if p.ndim != 2 or p.shape[1] != 3:
-        raise ValueError(f"points: shape {p.shape}; expected (n, 3), m, world frame")
+        raise InputError(f"points: shape {p.shape}; expected (n, 3), m, world frame")
     return p

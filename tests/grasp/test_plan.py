@@ -1,0 +1,164 @@
+"""cell.grasp.plan_contacts: far-half compromise, non-dominance, layers, determinism, invariance, bad input."""
+
+import numpy as np
+import pytest
+import trimesh
+
+import cell
+from cell.contact import check_hands, generate_candidates
+from cell.errors import GraspSettingsError, HandsError, NoCandidates, UnknownName
+from cell.grasp import area, com_distance, inertial_load, plan_contacts
+from cell.grasp.pareto import compromise_order
+from cell.moo import non_dominated
+
+HANDS_AT_ONE_END = {
+    "table": np.array([[-0.6, 0.3, 0.75], [-0.6, -0.3, 0.75]]),   # the short side at −x
+    "chair": np.array([[-0.2, -0.21, 0.45], [0.2, -0.21, 0.45]]),  # the seat's front edge at −y
+}
+
+
+@pytest.fixture(scope="module")
+def table_set():
+    return plan_contacts(cell.load_object("table"), HANDS_AT_ONE_END["table"], seed=0)
+
+
+def _minimised(pareto):
+    return np.stack([-pareto.objectives["area"], pareto.objectives["com_distance"],
+                     pareto.objectives["inertial_load"]], axis=1)
+
+
+@pytest.mark.parametrize("name", sorted(HANDS_AT_ONE_END))
+def test_best_compromise_is_on_far_half_because_a_wide_triangle_and_a_light_load_need_the_far_end(name):
+    obj = cell.load_object(name)
+    hands = HANDS_AT_ONE_END[name]
+    pareto = plan_contacts(obj, hands, seed=0)
+    away = obj.com - hands.mean(axis=0)
+    away[2] = 0.0
+    assert (pareto.points[pareto.best] - obj.com) @ away > 0.0
+
+
+def test_the_set_is_non_dominated_among_everything_evaluated(table_set):
+    F = _minimised(table_set)
+    assert len(F) >= 10
+    assert non_dominated(F).all()
+    pool = table_set.pool.F
+    dominated = (pool[:, None, :] <= F[None]).all(axis=2) & (pool[:, None, :] < F[None]).any(axis=2)
+    assert not dominated.any()  # no evaluated candidate dominates a member
+    rest = np.delete(pool, table_set.index, axis=0)
+    beaten = ((F[None] <= rest[:, None]).all(axis=2) & (F[None] < rest[:, None]).any(axis=2)).any(axis=1)
+    assert beaten.all()  # every other evaluated candidate is dominated by a member
+
+
+def test_layers_partition_the_evaluated_candidates_and_each_is_dominated_by_the_previous(table_set):
+    sizes, i = [], 0
+    while len(layer := table_set.layer(i)):
+        assert layer.number == i and non_dominated(_minimised(layer)).all()
+        if i:
+            prev, F = _minimised(table_set.layer(i - 1)), _minimised(layer)
+            beaten = ((prev[None] <= F[:, None]).all(axis=2) & (prev[None] < F[:, None]).any(axis=2)).any(axis=1)
+            assert beaten.all()
+        sizes.append(len(layer))
+        i += 1
+    assert i >= 2 and sum(sizes) == len(table_set.pool.F)
+    assert table_set.layer(0).index.tolist() == table_set.index.tolist()
+    empty = table_set.layer(i)
+    assert len(empty) == 0 and empty.best == -1 and empty.points.shape == (0, 3)
+
+
+def test_objectives_are_the_metrics_of_the_returned_contacts_in_natural_units(table_set):
+    obj = cell.load_object("table")
+    hands = HANDS_AT_ONE_END["table"]
+    np.testing.assert_allclose(table_set.objectives["area"], area(hands, table_set.points))
+    assert (table_set.objectives["area"] > 0).all()
+    np.testing.assert_allclose(table_set.objectives["com_distance"], com_distance(hands, table_set.points, obj.com))
+    np.testing.assert_allclose(table_set.objectives["inertial_load"],
+                               inertial_load(hands, table_set.points, obj.mass, obj.com, obj.inertia))
+
+
+def test_every_contact_is_a_candidate_antipodal_feature_clear_of_the_hands(table_set):
+    obj = cell.load_object("table")
+    cand = generate_candidates(obj, HANDS_AT_ONE_END["table"])
+    distance = np.linalg.norm(table_set.points[:, None] - cand.points[None], axis=2).min(axis=1)
+    np.testing.assert_allclose(distance, 0.0, atol=1e-12)
+    assert (table_set.widths <= 0.08).all()
+    to_hand = np.linalg.norm(table_set.points[:, None] - HANDS_AT_ONE_END["table"][None], axis=2)
+    assert to_hand.min() >= 0.15
+
+
+def test_larger_clearance_keeps_every_contact_farther_from_the_hands():
+    pareto = plan_contacts(cell.load_object("table"), HANDS_AT_ONE_END["table"], seed=0, clearance=0.5,
+                           n_iter=20)
+    to_hand = np.linalg.norm(pareto.points[:, None] - HANDS_AT_ONE_END["table"][None], axis=2)
+    assert to_hand.min() >= 0.5
+
+
+def test_order_ranks_by_normalised_distance_to_the_ideal_point(table_set):
+    assert table_set.order[0] == table_set.best
+    assert sorted(table_set.order.tolist()) == list(range(len(table_set)))
+    F = np.array([[0.0, 1.0], [1.0, 0.0], [0.4, 0.4], [np.inf, 0.0]])
+    assert compromise_order(F).tolist() == [2, 0, 1, 3]
+
+
+def test_same_seed_gives_the_identical_set_and_another_seed_another_search(table_set):
+    again = plan_contacts(cell.load_object("table"), HANDS_AT_ONE_END["table"], seed=0)
+    np.testing.assert_array_equal(again.points, table_set.points)
+    assert again.best == table_set.best
+    other = plan_contacts(cell.load_object("table"), HANDS_AT_ONE_END["table"], seed=1)
+    assert other.pool.F.shape != table_set.pool.F.shape or not np.array_equal(other.pool.F, table_set.pool.F)
+
+
+def test_rigid_motion_of_the_whole_scene_moves_the_set_with_it(table_set):
+    # a quarter turn about z keeps gravity and maps the cube of post-grasp motions onto itself
+    oMobj = trimesh.transformations.rotation_matrix(np.pi / 2, [0, 0, 1])
+    oMobj[:3, 3] = [2.0, 1.0, 0.3]
+    hands = HANDS_AT_ONE_END["table"] @ oMobj[:3, :3].T + oMobj[:3, 3]
+    moved = plan_contacts(cell.load_object("table", pose=oMobj), hands, seed=0)
+    np.testing.assert_allclose(moved.points, table_set.points @ oMobj[:3, :3].T + oMobj[:3, 3], atol=1e-9)
+    for name, values in table_set.objectives.items():
+        np.testing.assert_allclose(moved.objectives[name], values, rtol=1e-9)
+    assert moved.best == table_set.best
+
+
+def test_a_single_objective_finds_the_best_candidate_for_it():
+    obj = cell.load_object("table")
+    pareto = plan_contacts(obj, HANDS_AT_ONE_END["table"], objectives=("area",), seed=0)
+    cand = generate_candidates(obj, HANDS_AT_ONE_END["table"])
+    best_area = area(HANDS_AT_ONE_END["table"], cand.points).max()
+    assert pareto.objectives["area"][pareto.best] == pytest.approx(best_area, rel=1e-3)
+    assert set(pareto.objectives) == {"area"}
+
+
+def test_force_closure_filter_keeps_only_closing_contacts():
+    obj = cell.load_object("chair")
+    pareto = plan_contacts(obj, HANDS_AT_ONE_END["chair"], objectives=("area", "force_closure"), seed=0,
+                           n_iter=10, require_closure=True)
+    assert len(pareto) and (pareto.objectives["force_closure"] > 0).all()
+
+
+def test_hands_object_is_accepted_and_keeps_its_side():
+    obj = cell.load_object("table")
+    hands = check_hands(obj, HANDS_AT_ONE_END["table"])
+    pareto = plan_contacts(obj, hands, seed=0, n_iter=5)
+    assert len(pareto) > 0
+
+
+@pytest.mark.parametrize("kwargs, error, match", [
+    (dict(objectives=("area", "beauty")), UnknownName, "unknown objective 'beauty'; known: area"),
+    (dict(objectives=()), GraspSettingsError, "empty"),
+    (dict(objectives=("area", "area")), GraspSettingsError, "repeat"),
+    (dict(accel=np.nan), GraspSettingsError, "accel"),
+    (dict(max_opening=0.01), NoCandidates, "max_opening"),
+])
+def test_bad_settings_are_refused_with_a_named_error(kwargs, error, match):
+    with pytest.raises(error, match=match):
+        plan_contacts(cell.load_object("table"), HANDS_AT_ONE_END["table"], seed=0, **kwargs)
+
+
+@pytest.mark.parametrize("hands, match", [
+    ([[-0.6, 0.3, 0.75], [-0.6, 0.3, 0.75]], "apart"),
+    ([[np.nan, 0.3, 0.75], [-0.6, -0.3, 0.75]], "NaN"),
+    ([[-0.6, 0.3, 0.95], [-0.6, -0.3, 0.75]], r"left hand 0\.200 m"),
+])
+def test_bad_hands_are_refused_with_the_reason(hands, match):
+    with pytest.raises(HandsError, match=match):
+        plan_contacts(cell.load_object("table"), hands, seed=0)
