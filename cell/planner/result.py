@@ -61,3 +61,39 @@ class GraspPlan:
     scenario: Scenario
     candidates: tuple[Candidate, ...]
     timings: dict[str, float] = field(default_factory=dict)
+
+
+def _jsonable(value):
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, (np.floating, np.integer)):
+        return value.item()
+    if isinstance(value, dict):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (tuple, list)):
+        return [_jsonable(v) for v in value]
+    return value
+
+
+def candidate_to_dict(c: Candidate) -> dict:
+    """A JSON-ready dict of a candidate (arrays as lists, m / rad / N)."""
+    return _jsonable({k: getattr(c, k) for k in Candidate.__dataclass_fields__})
+
+
+def plan_to_dict(plan: GraspPlan) -> dict:
+    """A JSON-ready dict of a plan: robot and scenario by name, poses as 4×4 lists (world frame)."""
+    return {
+        "scenario": plan.scenario.name,
+        "object": plan.scenario.object.name,
+        "robot": plan.robot.name,
+        "q": _jsonable(plan.q),
+        "q_pregrasp": _jsonable(plan.q_pregrasp),
+        "base_pose": _jsonable(plan.base_pose),
+        "tcp_pose": _jsonable(plan.tcp_pose),
+        "pregrasp_pose": _jsonable(plan.pregrasp_pose),
+        "hands": _jsonable(plan.scenario.hands),
+        "contact": candidate_to_dict(plan.contact),
+        "objectives": _jsonable(plan.objectives),
+        "candidates": [candidate_to_dict(c) for c in plan.candidates],
+        "timings": _jsonable(plan.timings),
+    }
