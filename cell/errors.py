@@ -94,3 +94,8 @@ class PoseError(InputError):
 
 class GraspSettingsError(InputError):
     """A setting of the candidates or the contact planner (opening, clearance, μ, budget…) is out of range."""
+
+
+class SceneError(InputError):
+    """An argument of the view is malformed: a scene part's shape, a status, a camera, an image size
+    or an output path; the message names it."""
