@@ -18,10 +18,12 @@ from cell.errors import InputError
 GRAVITY = np.array([0.0, 0.0, -9.81])
 #: A triangle whose doubled area is below this fraction of its longest edge squared is collinear.
 COLLINEAR_TOL = 1e-9
-#: Candidates per block in `inertial_load`: keeps temporaries small and the (6·block × 6) @ (6 × 32)
-#: product below OpenBLAS's multithreading threshold (m·n·k ≤ 262 144), which on a loaded 2-core
-#: machine made the whole metric 2-3× slower through thread oversubscription.
-BLOCK = 192
+#: Candidates per block in `inertial_load`: bounds the temporaries to about 1 MB.
+BLOCK = 2048
+#: Rows per matrix product in `inertial_load`: (rows × 6) @ (6 × 32) stays below OpenBLAS's
+#: multithreading threshold (m·n·k ≤ 262 144); threaded, it made the metric 2–3× slower on a loaded
+#: 2-core machine through oversubscription.
+GEMM_ROWS = 1152
 
 
 def area(hands, points) -> np.ndarray:
@@ -95,9 +97,13 @@ def _hand_load(h, p, wrench, com):
         B = _skew(r[:, i]) @ Minv
         H[:, i, :, :3] = np.eye(3) / 3.0 - B @ skew_d
         H[:, i, :, 3:] = -B
-    f = (H.reshape(-1, 6) @ wrench.T).reshape(n, 6, -1)                 # (n, hand·xyz, K), N
+    H = H.reshape(-1, 6)
+    f = np.empty((len(H), len(wrench)))
+    for row in range(0, len(H), GEMM_ROWS):
+        np.matmul(H[row:row + GEMM_ROWS], wrench.T, out=f[row:row + GEMM_ROWS])
     f *= f
-    load = np.sqrt(np.maximum(f[:, 0:3].sum(axis=1).max(axis=1), f[:, 3:6].sum(axis=1).max(axis=1)))
+    f = f.reshape(n, 2, 3, -1)                                          # (n, hand, xyz, K), N²
+    load = np.sqrt((f[:, :, 0] + f[:, :, 1] + f[:, :, 2]).reshape(n, -1).max(axis=1))
     return np.where(collinear, np.inf, load)
 
 

@@ -13,6 +13,7 @@ gives 0, an infinite value 1); contacts are ranked by their Euclidean distance t
 from __future__ import annotations
 
 import dataclasses
+import time
 
 import moocore
 import numpy as np
@@ -23,12 +24,13 @@ from cell.contact import Candidates
 @dataclasses.dataclass(frozen=True, eq=False)
 class Pool:
     """Every evaluated candidate: `candidates`, `values` (name → (n,) natural units), `F` (n, n_obj)
-    minimised, `rank` (n,) int non-dominated layer of each."""
+    minimised, `rank` (n,) int non-dominated layer of each; `timings` stage → wall time, s."""
 
     candidates: Candidates
     values: dict
     F: np.ndarray
     rank: np.ndarray
+    timings: dict = dataclasses.field(default_factory=dict)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -42,6 +44,7 @@ class ParetoSet:
         inertial_load N, force_closure ε)
     best : index of the best compromise (-1 when empty); order : (k,) indices, best first
     index : (k,) indices into the evaluated pool; number : this layer's number (0 = Pareto set)
+    pool : everything evaluated (`Pool`), with the planner's per-stage wall times in `pool.timings`
     """
 
     points: np.ndarray
@@ -64,9 +67,11 @@ class ParetoSet:
         return pareto_layer(self.pool, int(i))
 
 
-def make_pool(candidates: Candidates, values: dict, F: np.ndarray) -> Pool:
-    """Sort evaluated candidates into non-dominated layers."""
-    return Pool(candidates, values, F, layer_rank(F))
+def make_pool(candidates: Candidates, values: dict, F: np.ndarray, timings: dict) -> Pool:
+    """Sort evaluated candidates into non-dominated layers; `timings` gains the "sort" stage."""
+    start = time.perf_counter()
+    rank = layer_rank(F)
+    return Pool(candidates, values, F, rank, {**timings, "sort": time.perf_counter() - start})
 
 
 def layer_rank(F: np.ndarray) -> np.ndarray:

@@ -13,6 +13,8 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from cell.contact import check_hands, generate_candidates, to_object_frame
@@ -68,9 +70,12 @@ def plan_contacts(obj, hands, *, objectives=("area", "com_distance", "inertial_l
     for what, value in (("accel", accel), ("ang_accel", ang_accel), ("mu", mu)):
         if not np.isfinite(value) or value < 0.0:
             raise GraspSettingsError(f"{what}: {value}; expected a finite value >= 0")
+    clock = _Clock()
     hands = check_hands(obj, hands)
+    clock.lap("hands")
     cand = generate_candidates(obj, hands, max_opening=max_opening, clearance=clearance,
                                finger_depth=finger_depth)
+    clock.lap("candidates")
     kwargs = dict(accel=accel, ang_accel=ang_accel, mu=mu)
     values = {name: objective_values(name, obj, hands, cand, **kwargs) for name in names}
     if require_closure:
@@ -83,11 +88,24 @@ def plan_contacts(obj, hands, *, objectives=("area", "com_distance", "inertial_l
                                f"the hands at mu = {mu}; raise mu or set require_closure=False")
         cand, values = cand.take(keep), {name: v[keep] for name, v in values.items()}
     F = np.stack([OBJECTIVES[name] * values[name] for name in names], axis=1)
+    clock.lap("metrics")
     problem = ContactProblem(to_object_frame(obj, cand.points), F)
     minimize(problem, algorithm=algorithm, pop_size=pop_size, n_iter=n_iter, seed=seed, **options)
+    clock.lap("search")
     seen = np.flatnonzero(problem.evaluated)
-    pool = make_pool(cand.take(seen), {name: v[seen] for name, v in values.items()}, F[seen])
+    pool = make_pool(cand.take(seen), {name: v[seen] for name, v in values.items()}, F[seen], clock.laps)
     return pareto_layer(pool, 0)
+
+
+class _Clock:
+    """Wall time of consecutive stages, s."""
+
+    def __init__(self):
+        self.laps, self._last = {}, time.perf_counter()
+
+    def lap(self, stage: str) -> None:
+        now = time.perf_counter()
+        self.laps[stage], self._last = now - self._last, now
 
 
 def _objective_names(objectives) -> tuple[str, ...]:
