@@ -4,7 +4,9 @@
 distinct solutions (elbow up/down, wrist flips) one at a time, for the collision filter to try.
 Targets are TCP poses in the robot's base frame (the Pinocchio universe), m and rad.
 
-Each attempt iterates q ← clip(q + dq) with dq = −(JᵀJ + λI)⁻¹ Jᵀe, where e = log6(oMtargetᵀ · oMtcp(q))
+Arms with closed-form kinematics (UR, `cell.reach.ur_ik`) start from their exact solutions, nearest
+first, and the iteration below only confirms (or polishes) them. Other arms: each attempt iterates
+q ← clip(q + dq) with dq = −(JᵀJ + λI)⁻¹ Jᵀe, where e = log6(oMtargetᵀ · oMtcp(q))
 and J = Jlog6 · (frame Jacobian in the TCP frame), over the arm joints only (the jaws stay put).
 The damping λ = ½‖e‖² + `damping` follows Sugihara (2011), "Solvability-unconcerned inverse
 kinematics by the Levenberg–Marquardt method": large far from the target, vanishing near it, so the
@@ -34,21 +36,22 @@ from cell.reach.robots import RIGID_TOL, Robot, rigid_error
 class IKOptions:
     """Settings of `solve` and `branches` (m, rad, s).
 
-    `position_tol` (m) and `rotation_tol` (rad) define success. `time_budget` (s) bounds a whole
-    `solve` (all restarts) and each step of `branches`; with `time_budget=None` only `max_restarts`
+    `position_tol` (m) and `rotation_tol` (rad) define success. `time_budget` (s of this thread's
+    CPU time, so that a loaded machine does not change the answer) bounds a whole `solve` (all
+    restarts) and each step of `branches`; with `time_budget=None` only `max_restarts`
     bounds it and the result depends on `seed` alone. `branch_distance` (rad) is the smallest
     largest-joint difference between two solutions `branches` reports as distinct.
     """
 
     position_tol: float = 1e-4
     rotation_tol: float = 1e-3
-    max_iterations: int = 40
+    max_iterations: int = 20
     stall_iterations: int = 12
     stall_error: float = 0.05
     max_restarts: int = 100
     time_budget: float | None = 5e-3
     damping: float = 1e-4
-    damping_gain: float = 0.5
+    damping_gain: float = 0.1
     max_step: float = 0.6
     branch_distance: float = 0.2
 
@@ -103,16 +106,9 @@ def _search(robot, target, q0, seed, options, distinct):
     """Generator behind `solve` (one result, successful or the best failure) and `branches`."""
     work = _workspace(robot)
     target_inv = target.inverse()
-    order = work.nearest(target)
-    if q0 is None:
-        q0 = work.q_home.copy()
-        q0[:work.n_arm], order = order[0], order[1:]
-    else:
-        q0 = _start(robot, q0)
-    rng, found, best, total_iterations, restarts = None, [], None, 0, 0
-    start = time.perf_counter()
-    q = q0
-    while True:
+    found, best, total_iterations, restarts = [], None, 0, 0
+    start = time.thread_time()
+    for q in _starts(robot, work, target, q0, seed, options):
         result, iterations = work.attempt(target_inv, q, options)
         total_iterations += iterations
         if result.success and not any(abs(result.q - f).max() < options.branch_distance
@@ -122,23 +118,60 @@ def _search(robot, target, q0, seed, options, distinct):
                            total_iterations, restarts)
             if not distinct:
                 return
-            start, total_iterations = time.perf_counter(), 0
+            start, total_iterations = time.thread_time(), 0
         elif best is None or _cost(result) < _cost(best):
             best = result
-        out_of_time = options.time_budget is not None and \
-            time.perf_counter() - start > options.time_budget
-        if out_of_time or restarts >= options.max_restarts:
-            if not distinct:
-                yield IKResult(False, best.q, best.position_error, best.rotation_error,
-                               total_iterations, restarts)
-            return
+        if options.time_budget is not None and time.thread_time() - start > options.time_budget:
+            break
         restarts += 1
-        q = q0.copy()
-        if restarts <= len(order):
-            q[:work.n_arm] = order[restarts - 1]
+    if not distinct:
+        if best is None:  # a complete closed form found no solution: report the reference q
+            best, _ = work.attempt(target_inv, work.q_home if q0 is None else _start(robot, q0),
+                                   IKOptions(max_iterations=1))
+        yield IKResult(False, best.q, best.position_error, best.rotation_error, total_iterations,
+                       restarts)
+
+
+def _starts(robot, work, target, q0, seed, options):
+    """Starting configurations, best first.
+
+    With a complete closed form (UR): its solutions within the limits, nearest q0 (or home) first,
+    and nothing else (none means out of reach). Otherwise: q0, or the seed library's entry nearest
+    the target; then the closed-form solutions if any (Panda: q7 sampled), nearest first; then the
+    other near library entries; then uniform random draws from the generator made from `seed`.
+    """
+    n = work.n_arm
+    q_ref = work.q_home if q0 is None else _start(robot, q0)
+    closed = robot.closed_form
+
+    def closed_form_starts():
+        Q = closed.inverse(target.homogeneous, work.lower, work.upper, q_ref[:n])
+        for qa in Q[np.argsort(np.abs(Q - q_ref[:n]).max(axis=1))]:
+            q = q_ref.copy()
+            q[:n] = qa
+            yield q
+
+    if closed is not None and closed.complete:
+        yield from closed_form_starts()
+        return
+    order = work.nearest(target)
+    if q0 is None:
+        q = q_ref.copy()
+        q[:n], order = order[0], order[1:]
+    else:
+        q = q_ref
+    yield q
+    if closed is not None:
+        yield from closed_form_starts()
+    rng = None
+    for restart in range(1, options.max_restarts + 1):
+        q = q_ref.copy()
+        if restart <= len(order):
+            q[:n] = order[restart - 1]
         else:
             rng = np.random.default_rng(seed) if rng is None else rng
-            q[:work.n_arm] = rng.uniform(work.lower, work.upper)
+            q[:n] = rng.uniform(work.lower, work.upper)
+        yield q
 
 
 class _Workspace:
@@ -152,11 +185,16 @@ class _Workspace:
     """
 
     def __init__(self, robot: Robot, library_size: int = 2048, tries: int = 8,
-                 rotation_weight: float = 0.05):
+                 rotation_weight: float = 0.1):
         self.model, self.data, self.fid = robot.model, robot.model.createData(), robot.tcp_frame_id
         self.n_arm = robot.arm_q.size
         self.lower, self.upper = robot.lower[:self.n_arm].copy(), robot.upper[:self.n_arm].copy()
         self.q_home, self.eye = np.array(robot.q_home, dtype=float), np.eye(self.n_arm)
+        self.library_size, self.tries, self.rotation_weight = library_size, tries, rotation_weight
+        self.Q = None
+
+    def _build_library(self):
+        library_size = self.library_size
         self.Q = qmc.scale(qmc.Halton(self.n_arm, scramble=False).random(library_size + 1)[1:],
                            self.lower, self.upper)
         q, poses = self.q_home.copy(), np.empty((library_size, 4, 4))
@@ -166,12 +204,13 @@ class _Workspace:
             poses[i] = pin.updateFramePlacement(self.model, self.data, self.fid).homogeneous
         # ‖p − pt‖² + w‖R − Rt‖_F² = |p|² − 2 (p·pt + w R:Rt) + terms equal for every entry.
         p = poses[:, :3, 3]
-        self.features = np.hstack([p, rotation_weight * poses[:, :3, :3].reshape(-1, 9)])
+        self.features = np.hstack([p, self.rotation_weight * poses[:, :3, :3].reshape(-1, 9)])
         self.offsets = np.einsum("ij,ij->i", p, p)
-        self.tries = tries
 
     def nearest(self, target: pin.SE3) -> np.ndarray:
         """(tries, n_arm) library configurations whose TCP poses are nearest `target`, nearest first."""
+        if self.Q is None:
+            self._build_library()
         d = self.offsets - 2.0 * (self.features @ np.concatenate(
             [target.translation, target.rotation.reshape(9)]))
         best = np.argpartition(d, self.tries)[:self.tries]
@@ -200,7 +239,21 @@ class _Workspace:
             step = abs(dq).max()
             if step > options.max_step:
                 dq *= options.max_step / step
-            qa = np.minimum(np.maximum(qa - dq, self.lower), self.upper)
+            new = qa - dq
+            hit = (new < self.lower) | (new > self.upper)
+            if hit.any() and not hit.all():
+                # Clamp the joints that would leave their box at the limit and re-solve for the others.
+                clamped = np.minimum(np.maximum(new, self.lower), self.upper)
+                free = ~hit
+                Jf = Je[:, free]
+                r = e + Je[:, hit] @ (clamped[hit] - qa[hit])
+                _, dqf, _ = dposv(Jf.T @ Jf + damping * self.eye[:free.sum(), :free.sum()], Jf.T @ r)
+                step = abs(dqf).max()
+                if step > options.max_step:
+                    dqf *= options.max_step / step
+                new = clamped
+                new[free] = qa[free] - dqf
+            qa = np.minimum(np.maximum(new, self.lower), self.upper)
         return IKResult(False, q, position_error, rotation_error, 0, 0), iteration
 
 

@@ -22,6 +22,11 @@ the TOML file's folder):
 - `finger_geometries` (list of `fnmatch` patterns): collision geometries that may touch the object
   at the contact (see `cell.reach.collision`).
 - `q_home` (list, rad or m, optional): home configuration, `nq` values.
+- `closed_form` (optional): `"ur"` or `"panda"`, with `closed_form_d`, `closed_form_a` (m) and
+  `flange` (frame name): closed-form IK seeds for `cell.reach.ik`, checked against the URDF at load
+  time. `"ur"`: the standard DH d (6) and a (6) of a Universal Robots arm whose flange is DH frame 6
+  (`cell.reach.ur_ik`, all 8 branches, complete). `"panda"`: Franka's d1, d3, d5, d7 and a4, a7 with
+  the flange `panda_link8` (`cell.reach.panda_ik`, q7 sampled).
 
 Only revolute and prismatic joints are supported (nq == nv), and q lists the arm joints first.
 """
@@ -41,12 +46,15 @@ import numpy as np
 import pinocchio as pin
 
 from cell.errors import FrameNotFound, GripperTooSmall, RobotError, UnknownName
+from cell.reach.panda_ik import PandaKinematics, panda_kinematics
+from cell.reach.ur_ik import URKinematics, ur_kinematics
 
 RIGID_TOL = 1e-6
 """Tolerance on RᵀR = I, det R = 1 and the last row (0, 0, 0, 1) of a base pose."""
 
 _KEYS = {"name", "urdf", "srdf", "tcp_frame", "tcp_parent", "tcp_offset", "closing_axis",
-         "approach_axis", "max_opening", "finger_joints", "finger_geometries", "q_home"}
+         "approach_axis", "max_opening", "finger_joints", "finger_geometries", "q_home",
+         "closed_form", "closed_form_d", "closed_form_a", "flange"}
 _REQUIRED = {"name", "urdf", "srdf", "tcp_frame", "closing_axis", "approach_axis", "max_opening",
              "finger_joints", "finger_geometries"}
 
@@ -61,6 +69,7 @@ class Robot:
     `closing_axis`, `approach_axis` : (3,) unit vectors in the TCP frame.
     `arm_q`, `finger_q` : indices into q of the arm joints (moved by IK) and of the jaw joints.
     `finger_geometries` : indices into `collision_model.geometryObjects` of the jaw geometries.
+    `closed_form` : closed-form IK (`URKinematics`, `PandaKinematics`), or None (numerical only).
     """
 
     name: str
@@ -76,6 +85,7 @@ class Robot:
     arm_q: np.ndarray
     finger_q: np.ndarray
     finger_geometries: tuple[int, ...]
+    closed_form: URKinematics | PandaKinematics | None = None
 
     @property
     def lower(self) -> np.ndarray:
@@ -157,11 +167,13 @@ def load_robot(path) -> Robot:
     if not fingers:
         raise RobotError(f"robot {spec['name']!r}: finger_geometries {spec['finger_geometries']} "
                          f"match none of {[g.name for g in collision_model.geometryObjects]}")
+    closed_form = _closed_form(model, spec)
     return Robot(name=spec["name"], model=model, collision_model=collision_model,
                  visual_model=visual_model, tcp_frame=spec["tcp_frame"],
                  tcp_frame_id=model.getFrameId(spec["tcp_frame"]), q_home=q_home,
                  max_opening=float(spec["max_opening"]), closing_axis=closing,
-                 approach_axis=approach, arm_q=arm_q, finger_q=finger_q, finger_geometries=fingers)
+                 approach_axis=approach, arm_q=arm_q, finger_q=finger_q, finger_geometries=fingers,
+                 closed_form=closed_form)
 
 
 def check_base_pose(base_pose) -> np.ndarray:
@@ -211,6 +223,20 @@ def _add_tcp_frame(model: pin.Model, name: str, parent: str, offset) -> None:
     frame = model.frames[parent_id]
     placement = frame.placement * pin.SE3(np.eye(3), np.asarray(offset, dtype=float))
     model.addFrame(pin.Frame(name, frame.parentJoint, parent_id, placement, pin.FrameType.OP_FRAME))
+
+
+def _closed_form(model: pin.Model, spec: dict):
+    kind = spec.get("closed_form")
+    if kind is None:
+        return None
+    solvers = {"ur": ur_kinematics, "panda": panda_kinematics}
+    if kind not in solvers or "flange" not in spec:
+        raise RobotError(f"robot {spec['name']!r}: closed_form must be one of {sorted(solvers)} and "
+                         f"needs a flange frame, got {kind!r}")
+    if not model.existFrame(spec["flange"]):
+        raise FrameNotFound(spec["flange"], [f.name for f in model.frames])
+    return solvers[kind](model, spec.get("closed_form_d", []), spec.get("closed_form_a", []),
+                         spec["flange"], spec["tcp_frame"])
 
 
 def _joint_q(model: pin.Model, name: str) -> int:
