@@ -17,8 +17,9 @@ How they are made (in the object frame, then placed in the world by the object's
    nor where a leg joins), legs, rails, plank edges, a crate's top rim.
 4. Candidates whose contact point is closer than `clearance` (default 0.15 m) to a hand are dropped.
 
-Steps 1–3 depend on the object only and are cached in memory per (mesh, settings); step 4 is per call.
-The built-ins give about: table 1 100, chair 1 200, crate 900, plank 500, stool 700 candidates.
+Steps 1–3 depend on the object only and are cached in memory per (mesh, settings) — about 1–3 s the
+first time on a built-in, 1 ms after; step 4 is per call. With the default settings and no hands the
+built-ins give: table 1 092, chair 723, plank 511, stool 262, crate 195 candidates.
 """
 
 from __future__ import annotations

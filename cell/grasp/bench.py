@@ -19,7 +19,7 @@ from cell.grasp.plan import plan_contacts
 from cell.object import load_object
 
 #: Hands at one end of each built-in, m, object frame (the scenes of the tests and the demo).
-HANDS = {
+EXAMPLE_HANDS = {
     "table": [[-0.6, 0.3, 0.75], [-0.6, -0.3, 0.75]],
     "chair": [[-0.2, -0.21, 0.45], [0.2, -0.21, 0.45]],
     "crate": [[-0.3, 0.1, 0.32], [-0.3, -0.1, 0.32]],
@@ -30,7 +30,7 @@ HANDS = {
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m cell.grasp.bench", description=__doc__.splitlines()[0])
-    parser.add_argument("--object", default="table", choices=sorted(HANDS))
+    parser.add_argument("--object", default="table", choices=sorted(EXAMPLE_HANDS))
     parser.add_argument("--repeat", type=int, default=7)
     parser.add_argument("--n-metric", type=int, default=200_000)
     args = parser.parse_args(argv)
@@ -40,7 +40,7 @@ def main(argv=None) -> int:
     start = time.perf_counter()
     obj = load_object(args.object)
     load_time = time.perf_counter() - start
-    hands = np.asarray(HANDS[args.object])
+    hands = np.asarray(EXAMPLE_HANDS[args.object])
     start = time.perf_counter()
     cold = plan_contacts(obj, hands, seed=0)
     cold_time = time.perf_counter() - start
