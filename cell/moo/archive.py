@@ -13,14 +13,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from cell.moo.pareto import _non_dominated
+from cell.moo.pareto import _nd_unique
 
 
 class GridArchive:
     """Archive of non-dominated points (`X` (k, n_var), `F` (k, n_obj)) with a hypercube grid."""
 
-    def __init__(self, capacity: int, n_div: int, inflation: float, rng: np.random.Generator):
+    def __init__(self, capacity: int, n_div: int, inflation: float, rng: np.random.Generator,
+                 truncation: str = "grid"):
         self.capacity, self.n_div, self.inflation, self.rng = int(capacity), int(n_div), float(inflation), rng
+        self.truncation = truncation
         self.X = None
         self.F = None
         self._cells = None  # (k,) int hypercube index of each member, set by _grid
@@ -33,40 +35,45 @@ class GridArchive:
         if self.F is not None:
             X = np.concatenate([self.X, X])
             F = np.concatenate([self.F, F])
-        keep = _non_dominated(F)
+        keep = _nd_unique(F)
         X, F = X[keep], F[keep]
-        # one copy of identical objective vectors (the archive's oldest)
-        order = np.lexsort(F.T[::-1])
-        S = F[order]
-        dup = np.zeros(len(F), dtype=bool)
-        dup[1:] = (S[1:] == S[:-1]).all(axis=1)
-        if dup.any():
-            keep = np.sort(order[~dup])
-            X, F = X[keep], F[keep]
-        self.X, self.F = X, F
-        cells = self._grid(F)
         excess = len(F) - self.capacity
         if excess > 0:
-            keep = self._truncate(cells, excess)
-            self.X, self.F = X[keep], F[keep]
-            cells = self._grid(self.F)
-        self._cells = cells
+            if self.truncation == "grid":
+                keep = self._truncate(self._grid(F), excess)
+            else:
+                keep = _crowding_truncate(F, excess, sorted_2d=F.shape[1] == 2 and np.isfinite(F).all())
+            X, F = X[keep], F[keep]
+        self.X, self.F = X, F
+        self._cells = self._grid(F)
+        # occupied hypercubes, for the leaders' roulette: members sorted by cell, runs, weights
+        order = np.argsort(self._cells, kind="stable")
+        c = self._cells[order]
+        start = np.ones(len(c), dtype=bool)
+        start[1:] = c[1:] != c[:-1]
+        first = np.flatnonzero(start)
+        self._order, self._first = order, first
+        self._counts = np.diff(first, append=len(c))
 
     def _grid(self, F: np.ndarray) -> np.ndarray:
         """(k,) int hypercube index of each row of F on the grid spanning F (inflated)."""
-        G = np.where(np.isfinite(F), F, np.nan)
-        lo = np.nanmin(G, axis=0) if np.isfinite(G).any() else np.zeros(F.shape[1])
-        hi = np.nanmax(G, axis=0) if np.isfinite(G).any() else np.ones(F.shape[1])
-        lo = np.where(np.isfinite(lo), lo, 0.0)
-        hi = np.where(np.isfinite(hi), hi, 1.0)
+        finite = np.isfinite(F)
+        if finite.all():
+            lo, hi, G = F.min(axis=0), F.max(axis=0), F
+        else:
+            rows = finite.all(axis=1)
+            E = F[rows] if rows.any() else np.zeros((1, F.shape[1]))
+            lo, hi = E.min(axis=0), E.max(axis=0)
+            G = np.where(finite, F, hi)  # +inf rows (only when all are) go to the top cell
         span = hi - lo
-        span = np.where(span > 0, span, 1.0)
-        lo = lo - self.inflation * span
+        span[span <= 0] = 1.0
         width = span * (1.0 + 2.0 * self.inflation) / self.n_div
-        G = np.where(np.isfinite(F), F, hi)  # +inf rows (only when all are) go to the top cell
-        idx = np.clip(((G - lo) / width).astype(np.int64), 0, self.n_div - 1)
-        weights = self.n_div ** np.arange(F.shape[1] - 1, -1, -1, dtype=np.int64)
-        return idx @ weights
+        idx = ((G - (lo - self.inflation * span)) / width).astype(np.int64)
+        np.clip(idx, 0, self.n_div - 1, out=idx)
+        cells = idx[:, 0]
+        for j in range(1, idx.shape[1]):
+            cells = cells * self.n_div + idx[:, j]
+        return cells
 
     def _truncate(self, cells: np.ndarray, excess: int) -> np.ndarray:
         """Indices kept after removing `excess` members, from the most crowded cells first.
@@ -92,16 +99,56 @@ class GridArchive:
 
     def leaders(self, size: int, pressure: float) -> np.ndarray:
         """`size` archive indices drawn by roulette on hypercube density (sparser cells likelier)."""
-        cells = self._cells
-        order = np.argsort(cells, kind="stable")
-        c = cells[order]
-        start = np.ones(len(c), dtype=bool)
-        start[1:] = c[1:] != c[:-1]
-        first = np.flatnonzero(start)
-        counts = np.diff(np.append(first, len(c)))
-        p = counts.astype(float) ** -pressure
-        cum = np.cumsum(p)
-        pick = np.searchsorted(cum, self.rng.random(size) * cum[-1], side="right")
-        pick = np.minimum(pick, len(first) - 1)
-        within = (self.rng.random(size) * counts[pick]).astype(np.int64)
-        return order[first[pick] + within]
+        counts = self._counts
+        cum = np.cumsum(counts ** -float(pressure))
+        u = self.rng.random((2, size))
+        pick = np.searchsorted(cum, u[0] * cum[-1], side="right")
+        np.minimum(pick, len(counts) - 1, out=pick)
+        within = (u[1] * counts[pick]).astype(np.int64)
+        return self._order[self._first[pick] + within]
+
+def _crowding_truncate(F: np.ndarray, excess: int, sorted_2d: bool = False) -> np.ndarray:
+    """Indices kept after removing `excess` points of least crowding distance (SMPSO's archive).
+
+    Removal goes in rounds, each taking at most half the remaining excess among the points whose
+    crowding distance is a local minimum along the front, so two neighbours never go in one round
+    and the survivors stay evenly spread; the distances are recomputed between rounds.
+    """
+    k, m = F.shape
+    if not np.isfinite(F).all():
+        finite = np.isfinite(F).all(axis=1)
+        # degenerate rows go first
+        bad = np.flatnonzero(~finite)
+        drop = bad[: excess]
+        keep = np.setdiff1d(np.arange(k), drop)
+        rest = excess - len(drop)
+        return keep if rest <= 0 else keep[_crowding_truncate(F[keep], rest)]
+    alive = np.arange(k)
+    if m == 2:
+        if not sorted_2d:  # f1 up, so f2 down on a non-dominated set
+            alive = alive[np.lexsort((F[:, 1], F[:, 0]))]
+        while excess > 0:
+            G = F[alive]
+            span = G.max(axis=0) - G.min(axis=0)
+            span[span <= 0] = 1.0
+            cd = np.full(len(G), np.inf)
+            cd[1:-1] = (np.abs(G[2:] - G[:-2]) / span).sum(axis=1)
+            left = np.concatenate(([np.inf], cd[:-1]))
+            right = np.concatenate((cd[1:], [np.inf]))
+            cand = np.flatnonzero((cd <= left) & (cd < right) & np.isfinite(cd))
+            if cand.size == 0:
+                cand = np.flatnonzero(np.isfinite(cd)) if np.isfinite(cd).any() else np.arange(len(G))
+            r = min(max(1, (excess + 1) // 2), cand.size)
+            gone = cand[np.argsort(cd[cand], kind="stable")[:r]]
+            alive = np.delete(alive, gone)
+            excess -= r
+        return alive if sorted_2d else np.sort(alive)
+    from cell.moo.pareto import crowding_distance
+
+    while excess > 0:
+        cd = crowding_distance(F[alive])
+        r = max(1, (excess + 3) // 4)
+        gone = np.argsort(cd, kind="stable")[:r]
+        alive = np.delete(alive, gone)
+        excess -= r
+    return np.sort(alive)

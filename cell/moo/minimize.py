@@ -16,6 +16,8 @@ from cell.moo.problem import Checked
 #: algorithm name → (module, options class name); each module has `run(problem, pop_size, n_iter, rng, options)`.
 ALGORITHMS = {
     "mopso": ("cell.moo.mopso", "MOPSOOptions"),
+    "nsga2": ("cell.moo.nsga2", "NSGA2Options"),
+    "mogwo": ("cell.moo.mogwo", "MOGWOOptions"),
 }
 
 

@@ -48,6 +48,7 @@ class MOPSOOptions:
     c2: float = 2.0
     mutation: float = 0.5
     velocity: str = "coello"
+    archive: str = "grid"
 
     def __post_init__(self):
         if self.archive_size is not None and int(self.archive_size) < 1:
@@ -70,7 +71,7 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     xl, xu = problem.xl, problem.xu
     span = xu - xl
     n, d = pop_size, problem.n_var
-    archive = GridArchive(options.archive_size or pop_size, options.n_div, options.inflation, rng)
+    archive = GridArchive(options.archive_size or pop_size, options.n_div, options.inflation, rng, options.archive)
 
     x = xl + rng.random((n, d)) * span
     v = np.zeros((n, d))
@@ -85,22 +86,23 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     for t in range(1, n_iter):
         w = options.w_start - (options.w_start - options.w_end) * (t - 1) / max(T - 1, 1)
         L = archive.X[archive.leaders(n, options.pressure)]
-        r1 = rng.random((n, d))
-        r2 = rng.random((n, d))
+        r1, r2 = rng.random((2, n, 1) if smpso else (2, n, d))
         if smpso:
-            c1 = rng.uniform(1.5, 2.5, (n, 1))
-            c2 = rng.uniform(1.5, 2.5, (n, 1))
-            phi = c1 + c2
+            c = rng.uniform(1.5, 2.5, (2, n, 1))
+            phi = c[0] + c[1]
             chi = np.where(phi > 4.0, 2.0 / np.abs(2.0 - phi - np.sqrt(np.maximum(phi * phi - 4.0 * phi, 0.0))), 1.0)
-            v = chi * (w * v + c1 * r1 * (P - x) + c2 * r2 * (L - x))
+            v *= chi * w
+            v += (chi * c[0] * r1) * (P - x)
+            v += (chi * c[1] * r2) * (L - x)
             np.clip(v, -vmax, vmax, out=v)
         else:
-            v = w * v + options.c1 * r1 * (P - x) + options.c2 * r2 * (L - x)
-        x = x + v
-        low, high = x < xl, x > xu
-        out = low | high
-        x = np.where(low, xl, np.where(high, xu, x))
-        v = np.where(out, -v, v)
+            v *= w
+            v += (options.c1 * r1) * (P - x)
+            v += (options.c2 * r2) * (L - x)
+        x += v
+        out = (x < xl) | (x > xu)
+        np.clip(x, xl, xu, out=x)
+        np.negative(v, out=v, where=out)
 
         if options.mutation > 0:
             pm = (1.0 - (t - 1) / T) ** (1.0 / options.mutation)
@@ -119,7 +121,8 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
         new_le = (f <= PF).all(axis=1)
         new_dom = new_le & (f < PF).any(axis=1)
         old_dom = (PF <= f).all(axis=1) & (PF < f).any(axis=1)
-        _inf_rules(f, PF, new_dom, old_dom)
+        if not (np.isfinite(f).all() and np.isfinite(PF).all()):
+            _inf_rules(f, PF, new_dom, old_dom)
         coin = rng.random(n) < 0.5
         replace = new_dom | (~old_dom & coin)
         P[replace] = x[replace]
@@ -138,3 +141,4 @@ def _inf_rules(f: np.ndarray, PF: np.ndarray, new_dom: np.ndarray, old_dom: np.n
         old_dom |= f_bad & ~p_bad
         new_dom &= ~(f_bad & ~p_bad)
         old_dom &= ~(~f_bad & p_bad)
+

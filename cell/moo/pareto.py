@@ -80,6 +80,31 @@ def _nd_finite(F: np.ndarray) -> np.ndarray:
     return mask
 
 
+def _nd_unique(F: np.ndarray) -> np.ndarray:
+    """Indices of the non-dominated rows of F keeping one copy of identical rows (the first).
+
+    For two objectives the indices come sorted by f1 (so by f2 descending).
+    """
+    n, m = F.shape
+    if m == 2 and n > 1 and np.isfinite(F).all():
+        order = np.lexsort((F[:, 1], F[:, 0]))
+        S = F[order]
+        first = np.ones(n, dtype=bool)
+        first[1:] = (S[1:, 0] != S[:-1, 0]) | (S[1:, 1] != S[:-1, 1])
+        U1 = S[first, 1]
+        prev_min = np.empty(len(U1))
+        prev_min[0] = np.inf
+        np.minimum.accumulate(U1[:-1], out=prev_min[1:])
+        return order[first][U1 < prev_min]
+    idx = np.flatnonzero(_non_dominated(F))
+    G = F[idx]
+    order = np.lexsort(G.T[::-1])
+    S = G[order]
+    dup = np.zeros(len(G), dtype=bool)
+    dup[1:] = (S[1:] == S[:-1]).all(axis=1)
+    return idx[np.sort(order[~dup])] if dup.any() else idx
+
+
 def non_dominated(F) -> np.ndarray:
     """Mask of the non-dominated rows of `F`.
 
@@ -103,7 +128,9 @@ def _non_dominated(F: np.ndarray) -> np.ndarray:
     return mask
 
 
-def _rank_finite(F: np.ndarray) -> np.ndarray:
+def _rank_finite(F: np.ndarray, n_needed: int | None = None) -> np.ndarray:
+    """Front index of each row of a finite F; with `n_needed`, peeling stops once that many rows
+    are ranked and the rest get the next index (only for the sort-based path)."""
     n = len(F)
     rank = np.full(n, -1, dtype=np.int64)
     if n == 0:
@@ -123,6 +150,9 @@ def _rank_finite(F: np.ndarray) -> np.ndarray:
     remaining = np.arange(n)
     k = 0
     while remaining.size:
+        if n_needed is not None and n - remaining.size >= n_needed:
+            rank[remaining] = k
+            break
         nd = _nd_finite(F[remaining])
         rank[remaining[nd]] = k
         remaining = remaining[~nd]

@@ -97,8 +97,9 @@ class Checked:
                     f"problem {self.name!r}: evaluate returned shape {F.shape} for {n} points; "
                     f"expected ({n}, {self.n_obj}) (n, n_obj)"
                 )
-        bad = ~(np.isfinite(F) | np.isposinf(F))
-        if bad.any():
+        total = F.sum()  # one reduction: NaN or -inf anywhere shows here
+        bad = ~(np.isfinite(F) | np.isposinf(F)) if (np.isnan(total) or total == -np.inf) else None
+        if bad is not None and bad.any():
             row = int(np.flatnonzero(bad.any(axis=1))[0])
             what = "NaN" if np.isnan(F[row]).any() else "-inf"
             raise ProblemError(

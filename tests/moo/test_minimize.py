@@ -6,7 +6,7 @@ import pytest
 from cell.errors import InputError, ProblemError, UnknownName
 from cell.moo import FON, SCH, ZDT1, Result, minimize, non_dominated
 
-ALGS = ["mopso"]
+ALGS = ["mopso", "nsga2", "mogwo"]
 
 
 class Duck:

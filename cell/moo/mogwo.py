@@ -1,0 +1,88 @@
+"""MOGWO — multi-objective grey wolf optimiser (Mirjalili, Saremi, Mirjalili & Coelho 2016).
+
+The pack keeps an external archive (`GridArchive`, as MOPSO's). Each iteration every wolf draws
+its α, β and δ leaders from the archive by roulette on hypercube density (three different members
+when the archive has three), and moves to the mean of
+
+    X_k = X_leader_k − A_k · |C_k · X_leader_k − X|,   A = 2a·r1 − a,   C = 2·r2,   r1, r2 ~ U(0, 1),
+
+per component, with a falling linearly from 2 to 0 over the run; positions are clipped to
+[xl, xu]. The new positions are evaluated and offered to the archive.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from cell.errors import InputError
+from cell.moo.archive import GridArchive
+
+
+@dataclass(frozen=True)
+class MOGWOOptions:
+    """Options of `minimize(..., algorithm="mogwo")`; defaults after Mirjalili et al. (2016).
+
+    archive_size : archive capacity, the size of the returned set (None: pop_size).
+    n_div : grid intervals per objective (the paper's nGrid = 10). inflation : grid widening (α = 0.1).
+    pressure : leader roulette weight 1/count^pressure. a_start, a_end : the a schedule, linear.
+    archive : "grid" (truncation in crowded hypercubes, the paper's) or "crowding" (least crowding
+        distance first, as MOPSO's option).
+    """
+
+    archive_size: int | None = None
+    n_div: int = 10
+    inflation: float = 0.1
+    pressure: float = 1.0
+    a_start: float = 2.0
+    a_end: float = 0.0
+    archive: str = "grid"
+
+    def __post_init__(self):
+        if self.archive_size is not None and int(self.archive_size) < 1:
+            raise InputError(f"archive_size must be a positive integer or None, got {self.archive_size!r}")
+        if int(self.n_div) < 1:
+            raise InputError(f"n_div must be a positive integer, got {self.n_div!r}")
+        if self.inflation < 0:
+            raise InputError(f"inflation must be >= 0, got {self.inflation!r}")
+        if self.archive not in ("grid", "crowding"):
+            raise InputError(f"archive must be 'grid' or 'crowding', got {self.archive!r}")
+
+
+def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: MOGWOOptions):
+    """Pack of `pop_size` for `n_iter` iterations (the first is the random initialisation).
+
+    problem : a `Checked` problem. Returns the archive's (X, F).
+    """
+    xl, xu = problem.xl, problem.xu
+    n, d = pop_size, problem.n_var
+    archive = GridArchive(options.archive_size or pop_size, options.n_div, options.inflation, rng, options.archive)
+    X = xl + rng.random((n, d)) * (xu - xl)
+    archive.update(X, problem.evaluate(X))
+    T = max(n_iter - 1, 1)
+    for t in range(1, n_iter):
+        a = options.a_start - (options.a_start - options.a_end) * (t - 1) / T
+        lead = _three_leaders(archive, n, options.pressure, rng)
+        r = rng.random((2, 3, n, d))
+        A = 2.0 * a * r[0] - a
+        C = 2.0 * r[1]
+        Xl = archive.X[lead]  # (3, n, d)
+        X = (Xl - A * np.abs(C * Xl - X)).mean(axis=0)
+        np.clip(X, xl, xu, out=X)
+        archive.update(X, problem.evaluate(X))
+    return archive.X, archive.F
+
+
+def _three_leaders(archive: GridArchive, n: int, pressure: float, rng) -> np.ndarray:
+    """(3, n) archive indices: α, β, δ for each wolf, different from each other when possible."""
+    lead = archive.leaders(3 * n, pressure).reshape(3, n)
+    if len(archive) >= 3:
+        for _ in range(5):  # redraw clashes (the paper removes a chosen leader before the next draw)
+            clash = (lead[1] == lead[0]) | (lead[2] == lead[0]) | (lead[2] == lead[1])
+            if not clash.any():
+                break
+            k = int(clash.sum())
+            redo = archive.leaders(2 * k, pressure).reshape(2, k)
+            lead[1, clash], lead[2, clash] = redo[0], redo[1]
+    return lead
