@@ -32,7 +32,7 @@ import zmq
 from meshcat.commands import CaptureImage
 from PIL import Image
 
-from cell.errors import ViewerError
+from cell.errors import SceneError, ViewerError
 
 CHROMIUM_NAMES = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")
 """Executables tried, in order, when no `executable` is given (after $CELL_CHROMIUM)."""
@@ -128,7 +128,7 @@ class Browser:
                  timeout: float = 60.0):
         self.size = _check_size(size)
         if not (isinstance(timeout, (int, float)) and timeout > 0):
-            raise ViewerError(f"timeout must be a positive number of seconds, got {timeout!r}")
+            raise SceneError(f"timeout must be a positive number of seconds, got {timeout!r}")
         self.timeout = float(timeout)
         self.executable = find_chromium(executable)
         self._procs: dict[str, subprocess.Popen] = {}
@@ -261,7 +261,7 @@ def _check_size(size) -> tuple[int, int]:
     except (TypeError, ValueError):
         ok = False
     if not ok:
-        raise ViewerError(f"size must be (width, height) in whole pixels, each >= 16, got {size!r}")
+        raise SceneError(f"size must be (width, height) in whole pixels, each >= 16, got {size!r}")
     return width, height
 
 

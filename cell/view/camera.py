@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cell.errors import InputError
+from cell.errors import SceneError
 
 DEFAULT_FOV = math.radians(40.0)
 """rad, vertical field of view of snapshots (meshcat's own default is 75°, a wide angle)."""
@@ -22,9 +22,6 @@ DEFAULT_FOV = math.radians(40.0)
 THREE_FROM_WORLD = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])
 """meshcat's camera lives under `/Cameras/default/rotated`, turned +90° about x: three.js y-up axes."""
 
-
-class CameraError(InputError):
-    """A camera is degenerate: non-finite, position on the target, or a bad field of view."""
 
 
 @dataclass(frozen=True)
@@ -39,12 +36,12 @@ class Camera:
         for name in ("target", "position"):
             v = np.asarray(getattr(self, name), dtype=float)
             if v.shape != (3,) or not np.all(np.isfinite(v)):
-                raise CameraError(f"camera {name} must be 3 finite numbers (m, world), got {getattr(self, name)!r}")
+                raise SceneError(f"camera {name} must be 3 finite numbers (m, world), got {getattr(self, name)!r}")
             object.__setattr__(self, name, v)
         if np.linalg.norm(self.position - self.target) < 1e-6:
-            raise CameraError(f"camera position {self.position} is on its target; move it away")
+            raise SceneError(f"camera position {self.position} is on its target; move it away")
         if not 0.0 < float(self.fov) < math.pi:
-            raise CameraError(f"camera fov must be in (0, pi) rad, got {self.fov!r}")
+            raise SceneError(f"camera fov must be in (0, pi) rad, got {self.fov!r}")
 
     def axes(self) -> np.ndarray:
         """(3, 3) rotation worldRcamera, columns = image right, image up, backward (OpenGL camera)."""
@@ -76,10 +73,10 @@ def camera_for(points, *, view_direction=(1.0, -1.0, 0.6), fov: float = DEFAULT_
     times further than the tightest fit of their bounding sphere in the `size` image."""
     points = np.asarray(points, dtype=float).reshape(-1, 3)
     if points.shape[0] == 0 or not np.all(np.isfinite(points)):
-        raise CameraError(f"camera_for needs finite (n, 3) points, n >= 1, got shape {points.shape}")
+        raise SceneError(f"camera_for needs finite (n, 3) points, n >= 1, got shape {points.shape}")
     direction = np.asarray(view_direction, dtype=float)
     if direction.shape != (3,) or not np.linalg.norm(direction) > 0:
-        raise CameraError(f"view_direction must be a non-zero 3-vector, got {view_direction!r}")
+        raise SceneError(f"view_direction must be a non-zero 3-vector, got {view_direction!r}")
     centre = (points.min(axis=0) + points.max(axis=0)) / 2.0
     radius = max(float(np.linalg.norm(points - centre, axis=1).max()), 0.05)
     half = min(fov, 2.0 * math.atan(math.tan(fov / 2.0) * size[0] / size[1])) / 2.0

@@ -1,0 +1,323 @@
+"""What the cell view draws, and in which colours: the object, the person's hands and forearms, the
+obstacles and floor, the robot at its configuration, the candidate contacts, the chosen TCP frame and
+the pre-grasp approach. Everything is in the world frame (z up, m) under the meshcat path given.
+
+`Scene` holds the drawable parts (build it from a `GraspPlan` with `scene_from_plan`, from a
+`Scenario` with `scene_from_scenario`, or by hand); `draw_scene(vis, scene)` draws all of them with
+the `draw_*` functions, which also work alone. Colours are in `COLOURS`, the one place they are set.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import meshcat.geometry as mg
+import meshcat.transformations as tf
+import numpy as np
+import trimesh
+
+from cell.errors import SceneError
+
+COLOURS: dict[str, tuple[float, float, float]] = {
+    "object": (0.80, 0.58, 0.32),       # wood
+    "human": (0.86, 0.30, 0.62),        # hands and forearms, as checked for collision (magenta)
+    "robot": (0.25, 0.47, 0.85),        # every visual mesh of the robot (blue)
+    "obstacle": (0.52, 0.54, 0.58),     # static boxes (grey)
+    "floor": (0.86, 0.86, 0.84),
+    "background": (1.0, 1.0, 1.0),
+    "chosen": (0.10, 0.78, 0.20),       # the chosen contact and its approach (green)
+    "reachable": (0.00, 0.72, 0.78),    # feasible, not chosen (cyan)
+    "ik_failed": (0.92, 0.12, 0.10),    # no IK solution (red)
+    "collision": (0.20, 0.10, 0.10),    # IK solution in collision (near black)
+    "not_checked": (0.72, 0.72, 0.72),  # ranked after the chosen one (light grey)
+    "axis_x": (0.90, 0.10, 0.10), "axis_y": (0.10, 0.75, 0.10), "axis_z": (0.10, 0.20, 0.95),
+}
+"""RGB in [0, 1] of each drawn part; candidates take the colour of their `Candidate.status`."""
+
+COLORMAP = "viridis"
+"""matplotlib colormap of candidates coloured by an objective (low value = dark purple, high = yellow)."""
+
+CANDIDATE_RADIUS = 0.015
+"""m, radius of the ball drawn at each candidate contact."""
+
+FRAME_LENGTH, FRAME_WIDTH = 0.12, 0.008
+"""m, length and thickness of the axes of a drawn frame (x red, y green, z blue)."""
+
+
+
+@dataclass(frozen=True, eq=False)
+class Scene:
+    """The drawable parts of a cell, world frame (z up, m).
+
+    mesh : trimesh.Trimesh of the object, world frame
+    hands : (2, 3) m, left and right hand; toward_person : (3,) unit, from the object to the person
+    obstacles : boxes with `size` (3,) m and `pose` (4, 4) oMbox
+    robot : `cell.reach.Robot` or None; base_pose : (4, 4) oMbase; q : (nq,) rad (m for fingers)
+    candidate_points : (n, 3) m; candidate_colours : (n, 3) RGB in [0, 1]
+    tcp_pose, pregrasp_pose : (4, 4) oMtcp at the grasp and the pre-grasp, or None
+    q_pregrasp, q_home : (nq,) configurations for the approach animation, or None
+    """
+
+    mesh: trimesh.Trimesh
+    hands: np.ndarray
+    toward_person: np.ndarray
+    obstacles: tuple = ()
+    robot: Any = None
+    base_pose: np.ndarray = field(default_factory=lambda: np.eye(4))
+    q: np.ndarray | None = None
+    candidate_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    candidate_colours: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    tcp_pose: np.ndarray | None = None
+    pregrasp_pose: np.ndarray | None = None
+    q_pregrasp: np.ndarray | None = None
+    q_home: np.ndarray | None = None
+    name: str = "scene"
+
+    def __post_init__(self):
+        _array(self.hands, (2, 3), "hands")
+        _array(self.toward_person, (3,), "toward_person")
+        _array(self.base_pose, (4, 4), "base_pose")
+        n = len(_array(self.candidate_points, (-1, 3), "candidate_points"))
+        _array(self.candidate_colours, (n, 3), "candidate_colours")
+        for name in ("tcp_pose", "pregrasp_pose"):
+            if getattr(self, name) is not None:
+                _array(getattr(self, name), (4, 4), name)
+        if self.robot is not None:
+            for name in ("q", "q_pregrasp", "q_home"):
+                if getattr(self, name) is not None:
+                    _array(getattr(self, name), (self.robot.model.nq,), name)
+
+    def points(self) -> np.ndarray:
+        """(m, 3) m, world: points the camera should see (object box, elbows, robot links, TCP)."""
+        parts = [trimesh.bounds.corners(self.mesh.bounds), self.hands,
+                 human_body_of(self).ends, self.candidate_points]
+        if self.robot is not None:
+            parts.append(robot_points(self.robot, self.base_pose, self.configuration()))
+        for box in self.obstacles:
+            parts.append(trimesh.transform_points(trimesh.bounds.corners(
+                np.array([-box.size, box.size]) / 2.0), box.pose))
+        if self.tcp_pose is not None:
+            parts.append(self.tcp_pose[None, :3, 3])
+        return np.vstack(parts)
+
+    def configuration(self) -> np.ndarray:
+        """The robot's q to draw: `q`, else its home configuration."""
+        return np.asarray(self.q if self.q is not None else self.robot.q_home, dtype=float)
+
+
+def scene_from_plan(plan, *, colour_by: str | None = None) -> Scene:
+    """The `Scene` of a `GraspPlan`: robot at `plan.q`, candidates coloured by status, or by the
+    objective `colour_by` (one of `plan.objectives`) through `COLORMAP`."""
+    points = np.array([c.point for c in plan.candidates], dtype=float).reshape(-1, 3)
+    if colour_by is None:
+        colours = status_colours([c.status for c in plan.candidates])
+    else:
+        if colour_by not in plan.objectives:
+            raise SceneError(f"colour_by {colour_by!r} is not an objective of the plan; "
+                             f"known: {', '.join(plan.objectives)}")
+        colours = value_colours([c.objectives[colour_by] for c in plan.candidates])
+    return Scene(mesh=plan.scenario.object.mesh, hands=plan.scenario.hands,
+                 toward_person=_toward_person(plan.scenario), obstacles=plan.scenario.obstacles,
+                 robot=plan.robot, base_pose=plan.base_pose, q=plan.q, candidate_points=points,
+                 candidate_colours=colours, tcp_pose=plan.tcp_pose, pregrasp_pose=plan.pregrasp_pose,
+                 q_pregrasp=plan.q_pregrasp, q_home=plan.robot.q_home, name=plan.scenario.name)
+
+
+def scene_from_scenario(scenario, *, robot=None, q=None) -> Scene:
+    """The `Scene` of a `Scenario` before planning: the robot (default `cell.robot(scenario.robot)`)
+    at `q` (default its home configuration), no candidates."""
+    if robot is None:
+        from cell.reach import robot as load
+
+        robot = load(scenario.robot)
+    return Scene(mesh=scenario.object.mesh, hands=scenario.hands,
+                 toward_person=_toward_person(scenario), obstacles=scenario.obstacles, robot=robot,
+                 base_pose=scenario.base_pose, q=robot.q_home if q is None else q, name=scenario.name)
+
+
+def status_colours(statuses) -> np.ndarray:
+    """(n, 3) RGB of candidates by `Candidate.status` (`COLOURS`)."""
+    known = ("chosen", "reachable", "ik_failed", "collision", "not_checked")
+    unknown = sorted({s for s in statuses if s not in known})
+    if unknown:
+        raise SceneError(f"unknown candidate status(es) {unknown}; known: {', '.join(known)}")
+    return np.array([COLOURS[s] for s in statuses], dtype=float).reshape(-1, 3)
+
+
+def value_colours(values, cmap: str = COLORMAP) -> np.ndarray:
+    """(n, 3) RGB of `values` (n,) through the matplotlib colormap `cmap`, from their min to their max."""
+    from matplotlib import colormaps
+
+    values = np.asarray(values, dtype=float).reshape(-1)
+    if not np.all(np.isfinite(values)):
+        raise SceneError(f"values to colour must be finite, got {values}")
+    span = np.ptp(values) if values.size else 0.0
+    scaled = (values - values.min()) / span if span > 0 else np.full(values.shape, 0.5)
+    return colormaps[cmap](scaled)[:, :3]
+
+
+# --- drawing ----------------------------------------------------------------------------------------
+def draw_scene(vis, scene: Scene):
+    """Draw every part of `scene` under `vis` (paths object, human, obstacles, floor, robot,
+    candidates, tcp, approach); return the robot's `MeshcatVisualizer`, or None without a robot."""
+    set_background(vis)
+    draw_floor(vis, scene.points())
+    draw_object(vis, scene.mesh)
+    draw_hands(vis, scene.hands, scene.toward_person)
+    draw_obstacles(vis, scene.obstacles)
+    draw_candidates(vis, scene.candidate_points, scene.candidate_colours)
+    if scene.tcp_pose is not None:
+        draw_frame(vis["tcp"], scene.tcp_pose)
+    if scene.tcp_pose is not None and scene.pregrasp_pose is not None:
+        draw_approach(vis, scene.pregrasp_pose, scene.tcp_pose)
+    if scene.robot is None:
+        return None
+    return draw_robot(vis, scene.robot, scene.base_pose, scene.configuration())
+
+
+def set_background(vis) -> None:
+    """A plain `COLOURS["background"]` page, without meshcat's grid and axes."""
+    vis["/Background"].set_property("top_color", list(COLOURS["background"]))
+    vis["/Background"].set_property("bottom_color", list(COLOURS["background"]))
+    vis["/Grid"].set_property("visible", False)
+    vis["/Axes"].set_property("visible", False)
+
+
+def draw_object(vis, mesh: trimesh.Trimesh, colour=COLOURS["object"]) -> None:
+    """The object's mesh (world frame) at `vis/object`."""
+    vis["object"].set_object(mg.TriangularMeshGeometry(np.asarray(mesh.vertices), np.asarray(mesh.faces)),
+                             _material(colour))
+
+
+def draw_hands(vis, hands, toward_person, colour=COLOURS["human"]) -> None:
+    """The person's hands and forearms at `vis/human/<name>`: the very capsules the collision check
+    uses (`cell.reach.human.human_body`). hands : (2, 3) m, world; toward_person : (3,) world."""
+    from cell.reach.human import human_body
+
+    body = human_body(hands, toward_person)
+    for name, a, b, r in zip(body.names, body.starts, body.ends, body.radii):
+        draw_capsule(vis["human"][name], a, b, r, colour)
+
+
+def draw_capsule(vis, a, b, radius: float, colour) -> None:
+    """A capsule of `radius` m between the points a and b (3,) m, world, at `vis`."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    axis = b - a
+    capsule = trimesh.creation.capsule(height=float(np.linalg.norm(axis)), radius=radius, count=[16, 16])
+    oMcapsule = trimesh.geometry.align_vectors([0.0, 0.0, 1.0], axis) if np.linalg.norm(axis) > 0 else np.eye(4)
+    oMcapsule[:3, 3] = (a + b) / 2.0
+    vis.set_object(mg.TriangularMeshGeometry(capsule.vertices, capsule.faces), _material(colour))
+    vis.set_transform(oMcapsule)
+
+
+def draw_obstacles(vis, obstacles, colour=COLOURS["obstacle"]) -> None:
+    """Boxes (`size` (3,) m, `pose` (4, 4) oMbox) at `vis/obstacles/<name or index>`."""
+    for i, box in enumerate(obstacles):
+        node = vis["obstacles"][getattr(box, "name", None) or str(i)]
+        node.set_object(mg.Box(np.asarray(box.size, dtype=float).tolist()), _material(colour))
+        node.set_transform(np.asarray(box.pose, dtype=float))
+
+
+def draw_floor(vis, points, colour=COLOURS["floor"]) -> None:
+    """A floor slab just under z = 0 covering the (n, 3) world `points` seen from above, at `vis/floor`."""
+    points = np.asarray(points, dtype=float).reshape(-1, 3)
+    low, high = points[:, :2].min(axis=0) - 0.5, points[:, :2].max(axis=0) + 0.5
+    vis["floor"].set_object(mg.Box([*(high - low), 0.01]), _material(colour))
+    vis["floor"].set_transform(tf.translation_matrix([*(low + high) / 2.0, -0.005]))
+
+
+def draw_candidates(vis, points, colours, radius: float = CANDIDATE_RADIUS) -> None:
+    """Candidate contacts (n, 3) m, world, as balls of `radius` m coloured (n, 3) RGB in [0, 1], in one
+    mesh at `vis/candidates`."""
+    points = _array(points, (-1, 3), "points")
+    colours = _array(colours, (len(points), 3), "colours")
+    if len(points) == 0:
+        vis["candidates"].delete()
+        return
+    ball = trimesh.creation.icosphere(subdivisions=1, radius=radius)
+    k = len(ball.vertices)
+    vertices = (ball.vertices[None, :, :] + points[:, None, :]).reshape(-1, 3)
+    faces = (ball.faces[None, :, :] + k * np.arange(len(points))[:, None, None]).reshape(-1, 3)
+    vis["candidates"].set_object(mg.TriangularMeshGeometry(vertices, faces, color=np.repeat(colours, k, axis=0)),
+                                 mg.MeshLambertMaterial(vertexColors=True))
+
+
+def draw_frame(vis, pose, length: float = FRAME_LENGTH, width: float = FRAME_WIDTH) -> None:
+    """A frame (4, 4) oMframe, world: x red, y green, z blue bars of `length` m, at `vis/{x,y,z}`."""
+    vis.set_transform(_array(pose, (4, 4), "pose"))
+    for k, axis in enumerate("xyz"):
+        size = [width] * 3
+        size[k] = length
+        offset = np.zeros(3)
+        offset[k] = length / 2.0
+        vis[axis].set_object(mg.Box(size), _material(COLOURS[f"axis_{axis}"]))
+        vis[axis].set_transform(tf.translation_matrix(offset))
+
+
+def draw_approach(vis, pregrasp_pose, tcp_pose, colour=COLOURS["chosen"]) -> None:
+    """The pre-grasp approach: a rod from the pre-grasp TCP to the grasp TCP and the pre-grasp frame
+    (smaller), at `vis/approach`. Poses (4, 4) oMtcp, world."""
+    pregrasp_pose, tcp_pose = _array(pregrasp_pose, (4, 4), "pregrasp_pose"), _array(tcp_pose, (4, 4), "tcp_pose")
+    draw_capsule(vis["approach"]["rod"], pregrasp_pose[:3, 3], tcp_pose[:3, 3], FRAME_WIDTH / 2.0, colour)
+    draw_frame(vis["approach"]["pregrasp"], pregrasp_pose, FRAME_LENGTH / 2.0, FRAME_WIDTH / 2.0)
+
+
+def draw_robot(vis, robot, base_pose, q, colour=COLOURS["robot"]):
+    """The robot's visual meshes in `colour` at `vis/robot`, placed by `base_pose` (4, 4) oMbase, at
+    `q` (nq,); return the `pinocchio.visualize.MeshcatVisualizer` (to move it: `.display(q)`)."""
+    import coal
+    import pinocchio as pin
+    from pinocchio.visualize import MeshcatVisualizer
+
+    q = _array(q, (robot.model.nq,), "q")
+    # meshcat ignores the material of a Collada file: draw the triangles Pinocchio loaded instead
+    # (already scaled), on a copy, so the robot's own model stays as it is
+    visual_model = robot.visual_model.copy()
+    for geometry in visual_model.geometryObjects:
+        if isinstance(geometry.geometry, coal.BVHModelBase):
+            geometry.meshPath, geometry.meshScale = "", np.ones(3)
+    viz = MeshcatVisualizer(robot.model, pin.GeometryModel(), visual_model)
+    viz.initViewer(viewer=vis)
+    viz.loadViewerModel(rootNodeName="robot", visual_color=[*colour, 1.0])
+    vis["robot"].set_transform(_array(base_pose, (4, 4), "base_pose"))
+    viz.display(q)
+    return viz
+
+
+def robot_points(robot, base_pose, q) -> np.ndarray:
+    """(k, 3) m, world: the origin of every visual mesh of `robot` at `q`, placed by `base_pose`."""
+    import pinocchio as pin
+
+    data, geometry_data = robot.model.createData(), pin.GeometryData(robot.visual_model)
+    pin.forwardKinematics(robot.model, data, np.asarray(q, dtype=float))
+    pin.updateGeometryPlacements(robot.model, data, robot.visual_model, geometry_data)
+    origins = np.array([M.translation for M in geometry_data.oMg]).reshape(-1, 3)
+    return trimesh.transform_points(origins, np.asarray(base_pose, dtype=float))
+
+
+def human_body_of(scene: Scene):
+    """The `HumanBody` capsules drawn for `scene` (world frame)."""
+    from cell.reach.human import human_body
+
+    return human_body(scene.hands, scene.toward_person)
+
+
+def _toward_person(scenario) -> np.ndarray:
+    from cell.contact import check_hands
+
+    return check_hands(scenario.object, scenario.hands, toward_person=scenario.toward_person).toward_person
+
+
+def _material(colour) -> mg.MeshLambertMaterial:
+    r, g, b = (int(round(255 * c)) for c in colour)
+    return mg.MeshLambertMaterial(color=(r << 16) | (g << 8) | b)
+
+
+def _array(value, shape, name: str) -> np.ndarray:
+    a = np.asarray(value, dtype=float)
+    ok = a.ndim == len(shape) and all(s in (-1, n) for s, n in zip(shape, a.shape))
+    if not ok or not np.all(np.isfinite(a)):
+        wanted = "(" + ", ".join("n" if s == -1 else str(s) for s in shape) + ")"
+        raise SceneError(f"{name} must be a finite {wanted} array, got shape {a.shape}")
+    return a
