@@ -8,6 +8,7 @@ import numpy as np
 import trimesh
 
 from cell.errors import HandsError
+from cell.object import GraspObject
 
 #: Two hands closer than this (m) are taken as the same point: a grasp triangle needs two hands.
 MIN_HAND_SEPARATION = 0.05
@@ -39,6 +40,8 @@ def check_hands(obj, hands, *, tol=0.02, toward_person=None) -> Hands:
     Raises `HandsError` (with the distances) when a hand is off the object, the hands coincide, or
     an array has the wrong shape or a NaN/inf.
     """
+    if not isinstance(obj, GraspObject):
+        raise HandsError(f"obj: got {type(obj).__name__}; expected a GraspObject from cell.load_object")
     if isinstance(hands, Hands):
         if toward_person is None:
             toward_person = hands.toward_person

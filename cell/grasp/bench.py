@@ -61,6 +61,12 @@ def main(argv=None) -> int:
     n_layers = int(pareto.pool.rank.max()) + 1
     print(f"evaluated {len(pareto.pool.F)} distinct candidates; Pareto set {len(pareto)}, "
           f"{n_layers} layers; best {np.round(pareto.points[pareto.best], 3).tolist()}")
+    start = time.perf_counter()
+    exact = plan_contacts(obj, hands, algorithm="exhaustive")
+    exact_time = time.perf_counter() - start
+    on_front = int((np.linalg.norm(pareto.points[:, None] - exact.points[None], axis=2).min(axis=1) == 0).sum())
+    print(f"exhaustive over all {len(exact.pool.F)} candidates: exact front {len(exact)} in "
+          f"{1e3 * exact_time:.1f} ms; {on_front} of the optimiser's {len(pareto)} are on it")
 
     rng = np.random.default_rng(0)
     points = obj.mesh.bounds[0] + rng.random((args.n_metric, 3)) * obj.mesh.extents

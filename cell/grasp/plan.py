@@ -6,9 +6,12 @@
 3. The optimiser (`cell.moo.minimize`) searches a continuous position in the object frame, snapped to
    the nearest candidate (`cell.grasp.problem.ContactProblem`); every candidate it evaluates is kept.
 4. The evaluated candidates are sorted into non-dominated layers; layer 0 is returned as a
-   `ParetoSet` ranked by best compromise (`cell.grasp.pareto`). On the built-ins with the default
-   budget it holds a few tens of contacts spread over the object's far side (see `python -m
-   cell.grasp.bench`).
+   `ParetoSet` ranked by best compromise (`cell.grasp.pareto`).
+
+Size and spread (hands at one end, default budget, seed 0; `python -m cell.grasp.bench --object X`):
+the table's set has 40 contacts (all 40 on the exact front of its 960 candidates, which has 56),
+spread over the far edge's rim and the two far legs; the chair's 51 (47 on the exact front of 67)
+run along the whole back rail and posts; stool 23/23, plank 5/5, crate 4/4.
 """
 
 from __future__ import annotations
@@ -24,6 +27,9 @@ from cell.grasp.pareto import ParetoSet, make_pool, pareto_layer
 from cell.grasp.problem import ContactProblem
 from cell.moo import minimize
 
+#: `algorithm` value that skips the optimiser and ranks every candidate: the exact Pareto set of the
+#: candidate set, for comparison (the candidates are few, so it is also fast).
+EXHAUSTIVE = "exhaustive"
 #: objective name → +1 if minimised in its natural sign, −1 if maximised.
 OBJECTIVES = {"area": -1.0, "com_distance": 1.0, "inertial_load": 1.0, "force_closure": -1.0}
 
@@ -60,7 +66,8 @@ def plan_contacts(obj, hands, *, objectives=("area", "com_distance", "inertial_l
     hands : `cell.contact.Hands` or (2, 3) array, left and right hand, m, world frame
     objectives : names from `OBJECTIVES` (area m² maximised; com_distance m, inertial_load N
         minimised; force_closure ε maximised); one name optimises that metric alone
-    algorithm, pop_size, n_iter, seed, **options : passed to `cell.moo.minimize` (budget pop_size·n_iter)
+    algorithm, pop_size, n_iter, seed, **options : passed to `cell.moo.minimize` (budget pop_size·n_iter);
+        algorithm="exhaustive" evaluates every candidate instead (the exact Pareto set)
     max_opening, clearance, finger_depth : m, see `cell.contact.generate_candidates`
     accel (m/s²), ang_accel (rad/s²) : post-grasp motions of `inertial_load`; mu : friction coefficient
     require_closure : keep only candidates with force closure (ε > 0) with the hands
@@ -90,7 +97,10 @@ def plan_contacts(obj, hands, *, objectives=("area", "com_distance", "inertial_l
     F = np.stack([OBJECTIVES[name] * values[name] for name in names], axis=1)
     clock.lap("metrics")
     problem = ContactProblem(to_object_frame(obj, cand.points), F)
-    minimize(problem, algorithm=algorithm, pop_size=pop_size, n_iter=n_iter, seed=seed, **options)
+    if algorithm == EXHAUSTIVE:
+        problem.evaluated[:] = True
+    else:
+        minimize(problem, algorithm=algorithm, pop_size=pop_size, n_iter=n_iter, seed=seed, **options)
     clock.lap("search")
     seen = np.flatnonzero(problem.evaluated)
     pool = make_pool(cand.take(seen), {name: v[seen] for name, v in values.items()}, F[seen], clock.laps)

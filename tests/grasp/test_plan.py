@@ -162,3 +162,19 @@ def test_bad_settings_are_refused_with_a_named_error(kwargs, error, match):
 def test_bad_hands_are_refused_with_the_reason(hands, match):
     with pytest.raises(HandsError, match=match):
         plan_contacts(cell.load_object("table"), hands, seed=0)
+
+
+def test_exhaustive_ranks_every_candidate_and_contains_what_the_optimiser_found_on_the_front(table_set):
+    obj = cell.load_object("table")
+    exact = plan_contacts(obj, HANDS_AT_ONE_END["table"], algorithm="exhaustive")
+    assert len(exact.pool.F) == len(generate_candidates(obj, HANDS_AT_ONE_END["table"]))
+    F = _minimised(exact)
+    pool = exact.pool.F
+    assert not ((pool[:, None] <= F[None]).all(axis=2) & (pool[:, None] < F[None]).any(axis=2)).any()
+    found = np.linalg.norm(table_set.points[:, None] - exact.points[None], axis=2).min(axis=1) == 0
+    assert found.sum() >= 0.5 * len(table_set)  # most of the optimiser's set is on the exact front
+
+
+def test_planning_on_something_else_than_an_object_says_what_is_expected():
+    with pytest.raises(HandsError, match="expected a GraspObject from cell.load_object"):
+        plan_contacts("table", HANDS_AT_ONE_END["table"])
