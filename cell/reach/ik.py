@@ -4,15 +4,20 @@
 distinct solutions (elbow up/down, wrist flips) one at a time, for the collision filter to try.
 Targets are TCP poses in the robot's base frame (the Pinocchio universe), m and rad.
 
-Arms with closed-form kinematics (UR, `cell.reach.ur_ik`) start from their exact solutions, nearest
-first, and the iteration below only confirms (or polishes) them. Other arms: each attempt iterates
-q ← clip(q + dq) with dq = −(JᵀJ + λI)⁻¹ Jᵀe, where e = log6(oMtargetᵀ · oMtcp(q))
-and J = Jlog6 · (frame Jacobian in the TCP frame), over the arm joints only (the jaws stay put).
-The damping λ = ½‖e‖² + `damping` follows Sugihara (2011), "Solvability-unconcerned inverse
-kinematics by the Levenberg–Marquardt method": large far from the target, vanishing near it, so the
-step is Gauss–Newton (quadratic) close to a solution. Joint limits are kept at every iteration by
-projecting q onto its box. An attempt that has not converged after `max_iterations`, or is still far
-after `stall_iterations`, restarts from a uniform random q drawn from the one generator made from `seed`.
+Each attempt iterates, over the arm joints only (the jaws stay put), q ← q − dq with
+(JᵀJ + λI) dq = Jᵀe, e = log6(oMtarget⁻¹ · oMtcp(q)) and J = Jlog6(·) · (frame Jacobian in the TCP
+frame). The damping λ = `damping_gain`·‖e‖² + `damping` follows Sugihara (2011), "Solvability-
+unconcerned inverse kinematics by the Levenberg–Marquardt method": large far from the target,
+vanishing near it, so steps become Gauss–Newton (quadratic) close to a solution. Joint limits hold
+at every iteration: joints a step would push out of their box are clamped at the limit and the step
+is solved again for the others (then q is projected on the box). An attempt stops after
+`max_iterations`, or early when still `stall_error` m away after `stall_iterations`.
+
+Where attempts start (`_starts`): a complete closed form (UR, `cell.reach.ur_ik`) gives every
+solution, nearest first, and nothing else is tried; otherwise q0 or the nearest entry of a fixed
+seed library (TCP poses of a Halton sequence of configurations), then the closed-form solutions if
+the robot has some (Panda, `cell.reach.panda_ik`, q7 sampled), then other near library entries,
+then uniform random configurations from the one generator made from `seed`.
 """
 
 from __future__ import annotations
@@ -82,23 +87,26 @@ class IKResult:
     restarts: int
 
 
-def solve(robot: Robot, oMtarget, q0=None, seed=None, options: IKOptions = IKOptions()) -> IKResult:
+def solve(robot: Robot, oMtarget, q0=None, seed=None, options: IKOptions | None = None) -> IKResult:
     """The TCP at `oMtarget` ((4, 4) array or `pin.SE3`, robot base frame, m).
 
-    Starts from `q0` (default `robot.q_home`), then restarts from random q until success, the time
+    q0 : (nq,) first start and the reference the solutions are ranked by (default: the nearest
+    library entry; the jaws and the ranking use `robot.q_home`). Restarts until success, the time
     budget or `max_restarts`. Deterministic for a given `seed` (within the time budget).
     """
+    options = IKOptions() if options is None else options
     return next(_search(robot, _target(oMtarget), q0, seed, options, distinct=False))
 
 
 def branches(robot: Robot, oMtarget, q0=None, seed=None,
-             options: IKOptions = IKOptions()) -> Iterator[IKResult]:
+             options: IKOptions | None = None) -> Iterator[IKResult]:
     """Distinct successful IK solutions for one target, lazily: stop iterating when one suits.
 
     Each `next` spends at most `options.time_budget`; the iterator ends when that budget or
     `max_restarts` passes without a new solution. Solutions differ pairwise by more than
     `options.branch_distance` rad in some joint.
     """
+    options = IKOptions() if options is None else options
     return _search(robot, _target(oMtarget), q0, seed, options, distinct=True)
 
 
@@ -107,8 +115,12 @@ def _search(robot, target, q0, seed, options, distinct):
     work = _workspace(robot)
     target_inv = target.inverse()
     found, best, total_iterations, restarts = [], None, 0, 0
+    if np.linalg.norm(target.translation - work.shoulder) > work.reach:
+        starts = ()  # farther than the arm stretched out: no attempt can succeed
+    else:
+        starts = _starts(robot, work, target, q0, seed, options)
     start = time.thread_time()
-    for q in _starts(robot, work, target, q0, seed, options):
+    for q in starts:
         result, iterations = work.attempt(target_inv, q, options)
         total_iterations += iterations
         if result.success and not any(abs(result.q - f).max() < options.branch_distance
@@ -121,11 +133,12 @@ def _search(robot, target, q0, seed, options, distinct):
             start, total_iterations = time.thread_time(), 0
         elif best is None or _cost(result) < _cost(best):
             best = result
-        if options.time_budget is not None and time.thread_time() - start > options.time_budget:
+        if restarts >= options.max_restarts or (
+                options.time_budget is not None and time.thread_time() - start > options.time_budget):
             break
         restarts += 1
     if not distinct:
-        if best is None:  # a complete closed form found no solution: report the reference q
+        if best is None:  # out of reach or no closed-form solution: report the reference q
             best, _ = work.attempt(target_inv, work.q_home if q0 is None else _start(robot, q0),
                                    IKOptions(max_iterations=1))
         yield IKResult(False, best.q, best.position_error, best.rotation_error, total_iterations,
@@ -192,6 +205,14 @@ class _Workspace:
         self.q_home, self.eye = np.array(robot.q_home, dtype=float), np.eye(self.n_arm)
         self.library_size, self.tries, self.rotation_weight = library_size, tries, rotation_weight
         self.Q = None
+        # No TCP position lies farther from the first joint's origin than the sum of the distances
+        # between successive joint origins and on to the TCP (m, base frame).
+        model = robot.model
+        frame = model.frames[self.fid]
+        self.shoulder = model.jointPlacements[1].translation.copy()
+        self.reach = sum(np.linalg.norm(model.jointPlacements[j].translation)
+                         for j in range(2, frame.parentJoint + 1)) + \
+            np.linalg.norm(frame.placement.translation) + 1e-6
 
     def _build_library(self):
         library_size = self.library_size
