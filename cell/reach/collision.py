@@ -5,7 +5,8 @@ collision model (in the base frame) and adds the world geometry to it, fixed to 
 the object (a trimesh mesh → coal BVH), the person's hands and forearms (`HumanBody` capsules) and
 boxes (`Box`: table, floor, shelves). The pairs checked, each with its kind:
 
-- "self": the robot's SRDF-filtered self-collision pairs;
+- "self": the robot's SRDF-filtered self-collision pairs, at `self_margin` (default 0: the SRDF
+  already leaves out the pairs that touch by design);
 - "object": every robot geometry vs the object. Jaw geometries (`Robot.finger_geometries`) are
   checked at zero margin, all others at `margin`: the fingers may touch the object only at the
   contact. Give `check` the contact's jaw `width`: the jaws are then opened to
@@ -79,21 +80,22 @@ class CollisionChecker:
     object_mesh : `trimesh.Trimesh` in the world frame (e.g. `GraspObject.mesh`), or None
     object_name : the object's name in reported pairs
     human : `HumanBody` (see `cell.reach.human.human_body`), or None
-    obstacles : `Box` sequence; margin, jaw_gap : m
+    obstacles : `Box` sequence; margin, self_margin, jaw_gap : m
     """
 
     def __init__(self, robot: Robot, base_pose=np.eye(4), *, object_mesh: trimesh.Trimesh | None = None,
                  object_name: str = "object", human: HumanBody | None = None, obstacles=(),
-                 margin: float = MARGIN, jaw_gap: float = JAW_GAP):
-        if not margin >= 0 or not jaw_gap >= 0:
-            raise InputError(f"margin and jaw_gap must be >= 0 m, got {margin}, {jaw_gap}")
+                 margin: float = MARGIN, self_margin: float = 0.0, jaw_gap: float = JAW_GAP):
+        if not margin >= 0 or not self_margin >= 0 or not jaw_gap >= 0:
+            raise InputError(f"margin, self_margin and jaw_gap must be >= 0 m, got {margin}, "
+                             f"{self_margin}, {jaw_gap}")
         self.robot, self.margin, self.jaw_gap = robot, margin, jaw_gap
         self.oMbase = check_base_pose(base_pose)
         baseMo = pin.SE3(self.oMbase).inverse()
         gm = robot.collision_model.copy()
         n_robot = gm.ngeoms
         kinds = ["self"] * len(gm.collisionPairs)
-        margins = [margin] * len(gm.collisionPairs)
+        margins = [self_margin] * len(gm.collisionPairs)
         on_base = [g.parentJoint == 0 for g in gm.geometryObjects]
         fingers = set(robot.finger_geometries)
 
