@@ -86,8 +86,10 @@ class _Window(meshcat.visualizer.ViewerWindow):
         self.zmq_socket.setsockopt(zmq.LINGER, 0)
         self.zmq_socket.connect(self.zmq_url)
 
-    def request(self, frames: list[bytes], what: str, timeout: float | None = None) -> bytes:
-        """Send `frames`, return the reply; `ViewerError` after `timeout` s or if a process died."""
+    def request(self, frames: list[bytes], what: str, timeout: float | None = None,
+                late: str | None = None) -> bytes:
+        """Send `frames`, return the reply; `ViewerError` if a process died, or after `timeout` s
+        (with the message `late`, if given)."""
         timeout = self.timeout if timeout is None else timeout
         self.zmq_socket.send_multipart(frames)
         deadline = time.monotonic() + timeout
@@ -96,7 +98,7 @@ class _Window(meshcat.visualizer.ViewerWindow):
             if time.monotonic() > deadline:
                 self.zmq_socket.close()  # a REQ socket left waiting cannot send again
                 self.connect_zmq()
-                raise ViewerError(f"the meshcat server did not answer {what} within {timeout:g} s")
+                raise ViewerError(late or f"the meshcat server did not answer {what} within {timeout:g} s")
         return self.zmq_socket.recv()
 
     def send(self, command):
@@ -104,8 +106,8 @@ class _Window(meshcat.visualizer.ViewerWindow):
         self.request([data["type"].encode(), data["path"].encode(), umsgpack.packb(data)],
                      f"the command {data['type']} {data['path']}")
 
-    def wait(self, timeout: float | None = None):
-        return self.request([b"wait"], "whether a browser is connected", timeout).decode()
+    def wait(self, timeout: float | None = None, late: str | None = None):
+        return self.request([b"wait"], "the browser to connect", timeout, late).decode()
 
     def get_image(self, timeout: float | None = None) -> bytes:
         data = CaptureImage().lower()
@@ -187,11 +189,9 @@ class Browser:
         self._procs["browser"] = proc
         self._drain("browser", proc)
         started = time.monotonic()
-        try:
-            self.vis.window.wait(self.timeout)
-        except ViewerError:
-            raise ViewerError(f"{self.executable} did not connect to the meshcat page {self.vis.url()} "
-                              f"within {self.timeout:g} s (raise `timeout` on a slow machine)") from None
+        self.vis.window.wait(self.timeout, f"{self.executable} did not connect to the meshcat page "
+                                           f"{self.vis.url()} within {self.timeout:g} s (raise `timeout` "
+                                           f"on a slow machine)")
         self.connect_time = time.monotonic() - started
 
     def _page_size(self) -> tuple[int, int]:
