@@ -14,10 +14,11 @@ is solved again for the others (then q is projected on the box). An attempt stop
 `max_iterations`, or early when still `stall_error` m away after `stall_iterations`.
 
 Where attempts start (`_starts`): a complete closed form (UR, `cell.reach.ur_ik`) gives every
-solution, nearest first, and nothing else is tried; otherwise q0 or the nearest entry of a fixed
-seed library (TCP poses of a Halton sequence of configurations), then the closed-form solutions if
-the robot has some (Panda, `cell.reach.panda_ik`, q7 sampled), then other near library entries,
-then uniform random configurations from the one generator made from `seed`.
+solution, nearest first, and nothing else is tried; otherwise a reference q_ref, q0 or the nearest
+entry of a fixed seed library (TCP poses of a Halton sequence of configurations): for the Panda
+(`cell.reach.panda_ik`) first the exact solutions that keep q_ref's q7, then q_ref, then exact
+solutions over a q7 grid; then other near library entries; then uniform random configurations
+from the one generator made from `seed`.
 """
 
 from __future__ import annotations
@@ -149,33 +150,39 @@ def _starts(robot, work, target, q0, seed, options):
     """Starting configurations, best first.
 
     With a complete closed form (UR): its solutions within the limits, nearest q0 (or home) first,
-    and nothing else (none means out of reach). Otherwise: q0, or the seed library's entry nearest
-    the target; then the closed-form solutions if any (Panda: q7 sampled), nearest first; then the
-    other near library entries; then uniform random draws from the generator made from `seed`.
+    and nothing else (none means out of reach). Otherwise q_ref = q0, or the seed library's entry
+    nearest the target; with a Panda closed form, first its exact solutions at q_ref's q7, then
+    q_ref, then the closed form over the q7 grid; then the other near library entries; then
+    uniform random draws from the generator made from `seed`. Each closed-form set is ranked by
+    its largest joint difference to q_ref.
     """
     n = work.n_arm
-    q_ref = work.q_home if q0 is None else _start(robot, q0)
     closed = robot.closed_form
 
-    def closed_form_starts():
-        Q = closed.inverse(target.homogeneous, work.lower, work.upper, q_ref[:n])
+    def closed_form_starts(q_ref, **free):
+        Q = closed.inverse(target.homogeneous, work.lower, work.upper, q_ref[:n], **free)
         for qa in Q[np.argsort(np.abs(Q - q_ref[:n]).max(axis=1))]:
             q = q_ref.copy()
             q[:n] = qa
             yield q
 
     if closed is not None and closed.complete:
-        yield from closed_form_starts()
+        yield from closed_form_starts(work.q_home if q0 is None else _start(robot, q0))
         return
     order = work.nearest(target)
     if q0 is None:
-        q = q_ref.copy()
-        q[:n], order = order[0], order[1:]
+        q_ref = work.q_home.copy()
+        q_ref[:n], order = order[0], order[1:]
     else:
-        q = q_ref
-    yield q
+        q_ref = _start(robot, q0)
     if closed is not None:
-        yield from closed_form_starts()
+        # Panda: first the exact solutions that keep q_ref's q7, then q_ref itself, then the q7 grid.
+        yield from closed_form_starts(q_ref, q7=[q_ref[6]])
+        yield q_ref
+        for q7 in closed.q7[np.argsort(np.abs(closed.q7 - q_ref[6]))]:
+            yield from closed_form_starts(q_ref, q7=[q7])
+    else:
+        yield q_ref
     rng = None
     for restart in range(1, options.max_restarts + 1):
         q = q_ref.copy()

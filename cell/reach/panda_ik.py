@@ -4,14 +4,16 @@ Geometry after Y. He and S. Liu (2021), "Analytical inverse kinematics for Frank
 geometrical solver for 7-DOF manipulators with unconventional design" (ICCMA 2021): for a given q7 the
 flange pose fixes the wrist points p7 and p6; the triangle (p2, joint-4 offset, p6) gives q4, the
 tangent condition at joint 6 gives q6 (2 choices), the elbow plane gives q1, q2 (2 choices each) and
-q3, and the remaining offset gives q5 — up to 4 solutions per q7. Written here vectorised over many q7
-values at once (numpy), in the flange frame `panda_link8` of the Franka DH convention: d1, d3, d5,
+q3, and the remaining offset gives q5 — up to 4 solutions per q7. Written here in scalar maths, in the
+flange frame `panda_link8` of the Franka DH convention: d1, d3, d5,
 d7 (flange) along z, a4 (= −a5) and a7 offsets. A constant `flangeMtcp`, read from the model at load
 time, maps the TCP target to the flange; the result is checked against Pinocchio there.
 """
 
 from __future__ import annotations
 
+import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,86 +38,107 @@ class PandaKinematics:
     complete = False
 
     def inverse(self, baseMtcp: np.ndarray, lower: np.ndarray, upper: np.ndarray,
-                q_ref: np.ndarray) -> np.ndarray:
-        """(k, 7) solutions within [lower, upper] for a (4, 4) TCP pose, q7 values nearest q_ref's first."""
-        T = baseMtcp @ _inv(self.flangeMtcp)
-        t7 = self.q7[np.argsort(np.abs(self.q7 - q_ref[6]))]
-        t7 = np.concatenate([[np.clip(q_ref[6], lower[6], upper[6])], t7])
-        Q = self._solve(T, t7, q_ref)
-        ok = np.all((Q >= lower) & (Q <= upper), axis=1)
-        return Q[ok]
+                q_ref: np.ndarray, q7=None) -> np.ndarray:
+        """(k, 7) solutions within [lower, upper] for a (4, 4) TCP pose: for the given `q7` values,
+        or else for q_ref's q7 and then the `self.q7` grid, nearest q_ref's first."""
+        if q7 is None:
+            q7 = [float(np.clip(q_ref[6], lower[6], upper[6]))] + \
+                self.q7[np.argsort(np.abs(self.q7 - q_ref[6]))].tolist()
+        rows = (baseMtcp @ self._tcpMflange)[:3].tolist()
+        solutions = []
+        for t7 in q7:
+            solutions.extend(self._solve(rows, t7, float(q_ref[0])))
+        if not solutions:
+            return np.empty((0, 7))
+        Q = np.array(solutions)
+        return Q[np.all((Q >= lower) & (Q <= upper), axis=1)]
 
-    def _solve(self, T: np.ndarray, t7: np.ndarray, q_ref: np.ndarray) -> np.ndarray:
-        """(4 m, 7) candidate solutions (NaN rows where none) for q7 values t7 (m,)."""
-        d1, d3, d5, d7 = self.d
-        a4, a7 = self.a
-        LL24, LL46 = a4 ** 2 + d3 ** 2, a4 ** 2 + d5 ** 2
-        L24, L46 = np.sqrt(LL24), np.sqrt(LL46)
-        th_H46, th_342, th_46H = np.arctan(d5 / a4), np.arctan(d3 / a4), np.arctan(a4 / d5)
-        R, p = T[:3, :3], T[:3, 3]
-        p2 = np.array([0.0, 0.0, d1])
-        p7 = p - d7 * R[:, 2]
-        # Link 6's x axis in the world: the flange x axis turned back by q7 about the flange z.
-        x6 = np.cos(t7)[:, None] * R[:, 0] - np.sin(t7)[:, None] * R[:, 1]         # (m, 3)
-        p6 = p7 - a7 * x6
-        V26 = p6 - p2
-        LL26 = np.einsum("ij,ij->i", V26, V26)
-        L26 = np.sqrt(LL26)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            th_246 = np.arccos((LL24 + LL46 - LL26) / (2 * L24 * L46))
-            q4 = th_246 + th_H46 + th_342 - 2 * np.pi
-            th_462 = np.arccos((LL26 + LL46 - LL24) / (2 * L26 * L46))
-            th_26H = th_46H + th_462
-            D26 = -L26 * np.cos(th_26H)
-            Z6 = np.cross(R[:, 2], x6)
-            Y6 = np.cross(Z6, x6)
-            R6 = np.stack([x6, Y6 / np.linalg.norm(Y6, axis=1, keepdims=True),
-                           Z6 / np.linalg.norm(Z6, axis=1, keepdims=True)], axis=2)   # (m, 3, 3)
-            v = -np.einsum("mji,mj->mi", R6, V26)                                    # R6ᵀ (p2 − p6)
-            phi6 = np.arctan2(v[:, 1], v[:, 0])
-            theta6 = np.arcsin(D26 / np.hypot(v[:, 0], v[:, 1]))
-            q6 = np.stack([np.pi - theta6 - phi6, theta6 - phi6], axis=1)           # (m, 2)
-            q6 = np.where(q6 < -np.pi / 2, q6 + 2 * np.pi, np.where(q6 > 3 * np.pi / 2,
-                                                                   q6 - 2 * np.pi, q6))
-            th_P26 = 1.5 * np.pi - th_462 - th_246 - th_342
-            LP6 = L26 * np.sin(th_P26) / np.sin(np.pi - th_P26 - th_26H)
-            # Joint 5's axis and the elbow point P, per q6 choice.
-            s6, c6 = np.sin(q6), np.cos(q6)
-            z5 = s6[..., None] * R6[:, None, :, 0] + c6[..., None] * R6[:, None, :, 1]  # (m, 2, 3)
-            V2P = p6[:, None] - LP6[:, None, None] * z5 - p2
-            L2P = np.linalg.norm(V2P, axis=2)
-            q1 = np.arctan2(V2P[..., 1], V2P[..., 0])
-            q2 = np.arccos(V2P[..., 2] / L2P)
-            singular = np.abs(np.sin(q2)) < SINGULAR
-            q1 = np.where(singular, q_ref[0], q1)
-            q2 = np.where(singular, 0.0, q2)
-            # The second shoulder choice: q1 ± π (toward 0), −q2.
-            q1 = np.stack([q1, np.where(q1 < 0, q1 + np.pi, q1 - np.pi)], axis=2)   # (m, 2, 2)
-            q2 = np.stack([q2, -q2], axis=2)
-            z3 = V2P / L2P[..., None]
-            Y3 = -np.cross(V26[:, None], V2P)
-            y3 = Y3 / np.linalg.norm(Y3, axis=2, keepdims=True)
-            x3 = np.cross(y3, z3)                                                    # (m, 2, 3)
-            c1, s1, c2, s2 = np.cos(q1), np.sin(q1), np.cos(q2), np.sin(q2)
-            # x3 in frame 2: R2 = Rz(q1) · R12(q2), R12 = [[c2, −s2, 0], [0, 0, 1], [−s2, −c2, 0]],
-            # so R2ᵀ x3 = (c2 u0 − s2 u2, ·, u1) with u = Rz(q1)ᵀ x3.
-            u0 = c1 * x3[..., None, 0] + s1 * x3[..., None, 1]
-            u1 = -s1 * x3[..., None, 0] + c1 * x3[..., None, 1]
-            u2 = np.broadcast_to(x3[..., None, 2], u0.shape)
-            q3 = np.arctan2(u1, c2 * u0 - s2 * u2)                                  # (m, 2, 2)
+    @functools.cached_property
+    def _tcpMflange(self) -> np.ndarray:
+        return _inv(self.flangeMtcp)
+
+    @functools.cached_property
+    def _constants(self):
+        d1, d3, d5, d7 = self.d.tolist()
+        a4, a7 = self.a.tolist()
+        LL24, LL46 = a4 * a4 + d3 * d3, a4 * a4 + d5 * d5
+        return (d1, d3, d5, d7, a4, a7, LL24, LL46, math.sqrt(LL24), math.sqrt(LL46),
+                math.atan(d5 / a4), math.atan(d3 / a4), math.atan(a4 / d5))
+
+    def _solve(self, rows, t7: float, q1_ref: float) -> list[tuple]:
+        """Up to 4 solutions (tuples of 7 angles, limits not checked) for one q7; scalar maths,
+        as a handful of 3-vectors is too small for numpy to pay off."""
+        d1, d3, d5, d7, a4, a7, LL24, LL46, L24, L46, th_H46, th_342, th_46H = self._constants
+        (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz) = rows
+        z_ee = (r02, r12, r22)
+        # Link 6's x axis: the flange x axis turned back by q7 about the flange z; p6 = p7 − a7 x6.
+        c7, s7 = math.cos(t7), math.sin(t7)
+        x6 = _unit((c7 * r00 - s7 * r01, c7 * r10 - s7 * r11, c7 * r20 - s7 * r21))
+        p6 = (px - d7 * r02 - a7 * x6[0], py - d7 * r12 - a7 * x6[1], pz - d7 * r22 - a7 * x6[2])
+        V26 = (p6[0], p6[1], p6[2] - d1)
+        LL26 = _dot(V26, V26)
+        L26 = math.sqrt(LL26)
+        if L24 + L46 < L26 or L24 + L26 < L46 or L26 + L46 < L24:
+            return []
+        # q4 from the triangle (shoulder p2, joint-4 offset, p6).
+        th_246 = math.acos(_clip((LL24 + LL46 - LL26) / (2 * L24 * L46)))
+        q4 = th_246 + th_H46 + th_342 - 2 * math.pi
+        th_462 = math.acos(_clip((LL26 + LL46 - LL24) / (2 * L26 * L46)))
+        th_26H = th_46H + th_462
+        D26 = -L26 * math.cos(th_26H)
+        Z6 = _unit(_cross(z_ee, x6))
+        Y6 = _unit(_cross(Z6, x6))
+        v0, v1 = -_dot(x6, V26), -_dot(Y6, V26)           # link 6 frame: R6ᵀ (p2 − p6)
+        h = math.hypot(v0, v1)
+        if h < abs(D26):
+            return []
+        phi6, theta6 = math.atan2(v1, v0), math.asin(D26 / h)
+        th_P26 = 1.5 * math.pi - th_462 - th_246 - th_342
+        LP6 = L26 * math.sin(th_P26) / math.sin(math.pi - th_P26 - th_26H)
+        solutions = []
+        for q6 in (math.pi - theta6 - phi6, theta6 - phi6):
+            q6 = q6 + 2 * math.pi if q6 < -math.pi / 2 else q6 - 2 * math.pi if q6 > 1.5 * math.pi else q6
+            s6, c6 = math.sin(q6), math.cos(q6)
+            # Joint 5's axis, the elbow point P and the elbow plane give q1, q2, q3.
+            z5 = tuple(s6 * x + c6 * y for x, y in zip(x6, Y6))
+            V2P = tuple(p - LP6 * z - o for p, z, o in zip(p6, z5, (0.0, 0.0, d1)))
+            L2P = math.sqrt(_dot(V2P, V2P))
+            q1, q2 = math.atan2(V2P[1], V2P[0]), math.acos(_clip(V2P[2] / L2P))
+            if abs(math.sin(q2)) < SINGULAR:
+                q1, q2 = q1_ref, 0.0
+            Y3 = _cross(V2P, V26)                          # −V26 × V2P
+            if _dot(Y3, Y3) < 1e-24:
+                continue
+            z3, y3 = tuple(c / L2P for c in V2P), _unit(Y3)
+            x3 = _cross(y3, z3)
             # q5 from the joint-4 offset point H seen in link 5's frame.
-            VH4 = p2 + d3 * z3 + a4 * x3 - p6[:, None] + d5 * z5                  # (m, 2, 3)
-            w = np.einsum("mji,mkj->mki", R6, VH4)                                   # R6ᵀ VH4
-            q5 = -np.arctan2(-w[..., 2], c6 * w[..., 0] - s6 * w[..., 1])           # (m, 2)
-        m = len(t7)
-        Q = np.empty((m, 2, 2, 7))
-        Q[..., 0], Q[..., 1], Q[..., 2] = q1, q2, q3
-        Q[..., 3] = q4[:, None, None]
-        Q[..., 4] = q5[..., None]
-        Q[..., 5] = q6[..., None]
-        Q[..., 6] = t7[:, None, None]
-        Q = Q.reshape(-1, 7)
-        return Q[np.all(np.isfinite(Q), axis=1)]
+            VH4 = tuple(d3 * z + a4 * x - p + d5 * w + o
+                        for z, x, p, w, o in zip(z3, x3, p6, z5, (0.0, 0.0, d1)))
+            w0, w1, w2 = _dot(x6, VH4), _dot(Y6, VH4), _dot(Z6, VH4)
+            q5 = -math.atan2(-w2, c6 * w0 - s6 * w1)
+            for a1, a2 in ((q1, q2), (q1 + math.pi if q1 < 0 else q1 - math.pi, -q2)):
+                c1, s1, c2, s2 = math.cos(a1), math.sin(a1), math.cos(a2), math.sin(a2)
+                # x3 in frame 2 (R2 = Rz(q1)·[[c2, −s2, 0], [0, 0, 1], [−s2, −c2, 0]]): (c2 u0 − s2 u2, ·, u1).
+                u0, u1 = c1 * x3[0] + s1 * x3[1], -s1 * x3[0] + c1 * x3[1]
+                solutions.append((a1, a2, math.atan2(u1, c2 * u0 - s2 * x3[2]), q4, q5, q6, t7))
+        return solutions
+
+
+def _dot(u, v) -> float:
+    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
+
+
+def _cross(u, v) -> tuple:
+    return (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+
+
+def _unit(u) -> tuple:
+    n = math.sqrt(_dot(u, u))
+    return (u[0] / n, u[1] / n, u[2] / n)
+
+
+def _clip(x: float) -> float:
+    return -1.0 if x < -1.0 else 1.0 if x > 1.0 else x
 
 
 def panda_kinematics(model: pin.Model, d, a, flange: str, tcp_frame: str,
