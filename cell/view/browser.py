@@ -48,6 +48,9 @@ INSTALL_HINT = "install it with `apt-get install chromium` (Debian/Ubuntu) or se
 POLL = 0.05
 """s, the slice in which every wait checks that the server and the browser are still alive."""
 
+SERVER_START_TIMEOUT = 30.0
+"""s, bound on the meshcat server printing its URLs (a Python start-up: ~1 s, more on a loaded machine)."""
+
 SERVER_PORT_TRIES = 5
 """zmq ports tried before giving up (a free port can be taken between picking and binding it)."""
 
@@ -123,7 +126,8 @@ class Browser:
 
     executable : Chromium to run (default: $CELL_CHROMIUM, then `CHROMIUM_NAMES` on $PATH)
     port : preferred zmq port of the server; if it is taken another free one is used
-    timeout : s, bound on starting the server, the page connecting, and each capture
+    timeout : s, bound on the page connecting and on each command and capture (the server's start
+              is bounded by `SERVER_START_TIMEOUT`)
     """
 
     def __init__(self, size=(480, 360), *, executable=None, port: int | None = None,
@@ -170,13 +174,13 @@ class Browser:
                                     stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                     stdin=subprocess.DEVNULL, start_new_session=True)
             self._procs["server"] = proc
-            urls, output = _server_urls(proc, self.timeout)
+            urls, output = _server_urls(proc, SERVER_START_TIMEOUT)
             if urls is not None:
                 self._drain("server", proc)
                 return urls
             _kill(proc)
             if "Address already in use" not in output:
-                raise ViewerError(f"the meshcat server did not start within {self.timeout:g} s: "
+                raise ViewerError(f"the meshcat server did not start within {SERVER_START_TIMEOUT:g} s: "
                                   f"{output[-800:].strip() or 'no output'}")
         raise ViewerError(f"the meshcat server could not bind any of the ports {tried}")
 

@@ -38,7 +38,7 @@ COLOURS: dict[str, tuple[float, float, float]] = {
 COLORMAP = "viridis"
 """matplotlib colormap of candidates coloured by an objective (low value = dark purple, high = yellow)."""
 
-CANDIDATE_RADIUS = 0.015
+CANDIDATE_RADIUS = 0.02
 """m, radius of the ball drawn at each candidate contact."""
 
 FRAME_LENGTH, FRAME_WIDTH = 0.12, 0.008

@@ -37,7 +37,7 @@ def test_a_browser_that_never_connects_times_out_and_is_killed(tmp_path):
     started = time.monotonic()
     with pytest.raises(ViewerError, match=r"did not connect .* within 2 s"):
         Browser(SIZE, executable=str(fake), timeout=2.0)
-    assert time.monotonic() - started < 10.0
+    assert time.monotonic() - started < 20.0  # 2 s + the server's start (~1 s, more under load)
     assert not _alive(int((tmp_path / "pid").read_text()))
 
 
@@ -48,7 +48,7 @@ def test_a_browser_that_exits_is_reported_at_once(tmp_path):
     started = time.monotonic()
     with pytest.raises(ViewerError, match=r"browser process .* exited with code 3"):
         Browser(SIZE, executable=str(fake), timeout=30.0)
-    assert time.monotonic() - started < 10.0
+    assert time.monotonic() - started < 20.0  # far less than the 30 s timeout
 
 
 def test_a_taken_port_is_replaced_by_a_free_one_and_close_cleans_up():

@@ -99,9 +99,14 @@ def compare_golden(png: bytes, name: str) -> tuple[float, float]:
         path.write_bytes(_optimised(png))
     if not path.is_file():
         raise AssertionError(f"no golden {path}; create it with CELL_UPDATE_GOLDEN=1 python -m pytest tests/view")
-    new, old = rgb(png).astype(int), rgb(path.read_bytes()).astype(int)
+    return image_difference(png, path.read_bytes())
+
+
+def image_difference(png: bytes, reference: bytes) -> tuple[float, float]:
+    """(mean |difference| per channel, fraction of pixels off by more than GOLDEN_PIXEL_TOL)."""
+    new, old = rgb(png).astype(int), rgb(reference).astype(int)
     if new.shape != old.shape:
-        raise AssertionError(f"image {new.shape} and golden {old.shape} differ in size")
+        raise AssertionError(f"image {new.shape} and reference {old.shape} differ in size")
     diff = np.abs(new - old)
     return float(diff.mean()), float((diff.max(axis=2) > GOLDEN_PIXEL_TOL).mean())
 

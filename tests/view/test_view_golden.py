@@ -1,0 +1,30 @@
+"""Snapshots compared with golden images (tests/view/golden/), within a tolerance.
+
+Refresh after a deliberate change of the drawing, then look at the images before committing them:
+    CELL_UPDATE_GOLDEN=1 python -m pytest tests/view -q
+Add a scenario: one line in GOLDEN_SCENES (name → function making its Scene), then refresh.
+"""
+
+import pytest
+
+from cell.view import render
+from viewtest import (GOLDEN_DIR, GOLDEN_FRACTION_TOL, GOLDEN_MEAN_TOL, chair_scene, compare_golden,
+                      image_difference, table_scene)
+
+GOLDEN_SCENES = {
+    "table_panda": lambda: table_scene("panda"),
+    "chair_ur5": chair_scene,
+}
+
+
+@pytest.mark.parametrize("name", sorted(GOLDEN_SCENES))
+def test_snapshot_matches_its_golden(browser, name):
+    mean, fraction = compare_golden(render(browser, GOLDEN_SCENES[name]()), name)
+    assert mean < GOLDEN_MEAN_TOL and fraction < GOLDEN_FRACTION_TOL, (
+        f"{name}: mean difference {mean:.2f} (tol {GOLDEN_MEAN_TOL}), {100 * fraction:.2f} % pixels differ "
+        f"(tol {100 * GOLDEN_FRACTION_TOL} %); if the change is wanted: CELL_UPDATE_GOLDEN=1 python -m pytest tests/view")
+
+
+def test_the_golden_tolerance_catches_a_missing_robot(browser):
+    mean, fraction = image_difference(render(browser, table_scene(None)), (GOLDEN_DIR / "table_panda.png").read_bytes())
+    assert fraction > 2 * GOLDEN_FRACTION_TOL
