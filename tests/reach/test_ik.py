@@ -1,12 +1,14 @@
 """IK: round trips, failures, limits, closed forms, branches, the Jacobian, bad input."""
 
+import importlib.resources
+
 import numpy as np
 import pinocchio as pin
 import pytest
 
 import cell
 from cell.errors import InputError
-from cell.reach import ik, robot
+from cell.reach import ik, load_robot, robot
 
 NAMES = ["panda", "ur5"]
 #: Deterministic settings for tests: no CPU-time budget, a bound on restarts instead.
@@ -48,10 +50,22 @@ def test_target_out_of_reach_is_reported_as_failure(name):
     assert np.all(res.q >= r.lower) and np.all(res.q <= r.upper)
 
 
-def test_every_iterate_stays_within_the_limits():
+def numerical_panda(tmp_path):
+    """The Panda without its closed form: every attempt is the iteration, started at q0 first."""
+    text = (importlib.resources.files("cell.robots") / "panda.toml").read_text()
+    keep = [line for line in text.splitlines()
+            if not line.startswith(("closed_form", "flange"))]
+    path = tmp_path / "panda_numerical.toml"
+    path.write_text("\n".join(keep))
+    r = load_robot(path)
+    assert r.closed_form is None
+    return r
+
+
+def test_every_iterate_stays_within_the_limits(tmp_path):
     # Stopping after k iterations returns the k-th iterate: each must be inside the joint box, even
     # while the step pushes toward a target that needs joints beyond their limits.
-    r = robot("panda")
+    r = numerical_panda(tmp_path)
     q0 = np.array(r.q_home, dtype=float)
     q0[:7] = [0.0, 0.3, 0.0, -0.2, 0.0, 0.1, 0.0]
     target = r.tcp_pose(q0)
@@ -64,6 +78,14 @@ def test_every_iterate_stays_within_the_limits():
     assert np.abs(np.diff(Q, axis=0)).max() > 0.01          # it moved
     assert np.any(np.isclose(Q, r.lower) | np.isclose(Q, r.upper))  # and met a limit
     assert np.all(Q >= r.lower) and np.all(Q <= r.upper)
+
+
+def test_numerical_iteration_alone_solves_random_targets(tmp_path):
+    r, rng = numerical_panda(tmp_path), np.random.default_rng(8)
+    for _ in range(30):
+        target = r.tcp_pose(random_q(r, rng))
+        res = ik.solve(r, target, seed=0, options=EXACT)
+        assert res.success and max(pose_errors(r, res.q, target)) < 1e-3
 
 
 def test_same_seed_same_answer_different_seed_may_differ():
@@ -79,7 +101,7 @@ def test_q0_near_a_solution_returns_that_branch():
     r, rng = robot("panda"), np.random.default_rng(3)
     q = random_q(r, rng)
     res = ik.solve(r, r.tcp_pose(q), q0=q + 0.02, seed=0)
-    assert res.success and np.abs(res.q - q).max() < 0.05
+    assert res.success and np.abs(res.q - q)[r.arm_q].max() < ik.IKOptions().branch_distance
 
 
 @pytest.mark.parametrize("name", NAMES)
