@@ -57,19 +57,19 @@ class GridArchive:
 
     def _grid(self, F: np.ndarray) -> np.ndarray:
         """(k,) int hypercube index of each row of F on the grid spanning F (inflated)."""
-        finite = np.isfinite(F)
-        if finite.all():
+        if np.isfinite(F.sum()):
             lo, hi, G = F.min(axis=0), F.max(axis=0), F
         else:
+            finite = np.isfinite(F)
             rows = finite.all(axis=1)
             E = F[rows] if rows.any() else np.zeros((1, F.shape[1]))
             lo, hi = E.min(axis=0), E.max(axis=0)
             G = np.where(finite, F, hi)  # +inf rows (only when all are) go to the top cell
         span = hi - lo
         span[span <= 0] = 1.0
-        width = span * (1.0 + 2.0 * self.inflation) / self.n_div
-        idx = ((G - (lo - self.inflation * span)) / width).astype(np.int64)
-        np.clip(idx, 0, self.n_div - 1, out=idx)
+        scale = self.n_div / (span * (1.0 + 2.0 * self.inflation))
+        idx = ((G - (lo - self.inflation * span)) * scale).astype(np.int64)
+        np.minimum(idx, self.n_div - 1, out=idx)  # >= 0 by construction
         cells = idx[:, 0]
         for j in range(1, idx.shape[1]):
             cells = cells * self.n_div + idx[:, j]

@@ -49,6 +49,7 @@ class MOPSOOptions:
     mutation: float = 0.5
     velocity: str = "coello"
     archive: str = "grid"
+    vmax: float | None = None
 
     def __post_init__(self):
         if self.archive_size is not None and int(self.archive_size) < 1:
@@ -80,53 +81,62 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     archive.update(x, f)
     smpso = options.velocity == "smpso"
     vmax = span / 2.0
+    vlim = span * (options.vmax if options.vmax is not None else 0.5)
     T = max(n_iter - 1, 1)
-    rows = np.arange(n)
+    steps = np.arange(1, n_iter)
+    w = options.w_start - (options.w_start - options.w_end) * (steps - 1) / max(T - 1, 1)
+    # per-particle random numbers of the whole run, drawn at once (small: (n_iter, n) each)
+    if smpso:
+        R = rng.random((2, len(steps), n, 1))
+        C = rng.uniform(1.5, 2.5, (2, len(steps), n, 1))
+        phi = C[0] + C[1]
+        chi = np.where(phi > 4.0, 2.0 / (phi - 2.0 + np.sqrt(np.maximum(phi * phi - 4.0 * phi, 0.0))), 1.0)
+        inertia = chi * w[:, None, None]
+        cognitive, social = chi * C[0] * R[0], chi * C[1] * R[1]
+    if options.mutation > 0:
+        pm = (1.0 - (steps - 1) / T) ** (1.0 / options.mutation)
+        hits = rng.random((len(steps), n)) < pm[:, None]
+        dims = rng.integers(0, d, (len(steps), n))
+        draws = rng.random((len(steps), n))
+    coins = rng.random((len(steps), n)) < 0.5
 
-    for t in range(1, n_iter):
-        w = options.w_start - (options.w_start - options.w_end) * (t - 1) / max(T - 1, 1)
+    for i in range(len(steps)):
         L = archive.X[archive.leaders(n, options.pressure)]
-        r1, r2 = rng.random((2, n, 1) if smpso else (2, n, d))
         if smpso:
-            c = rng.uniform(1.5, 2.5, (2, n, 1))
-            phi = c[0] + c[1]
-            chi = np.where(phi > 4.0, 2.0 / np.abs(2.0 - phi - np.sqrt(np.maximum(phi * phi - 4.0 * phi, 0.0))), 1.0)
-            v *= chi * w
-            v += (chi * c[0] * r1) * (P - x)
-            v += (chi * c[1] * r2) * (L - x)
-            np.clip(v, -vmax, vmax, out=v)
+            v *= inertia[i]
+            v += cognitive[i] * (P - x)
+            v += social[i] * (L - x)
+            np.minimum(np.maximum(v, -vmax, out=v), vmax, out=v)
         else:
-            v *= w
-            v += (options.c1 * r1) * (P - x)
-            v += (options.c2 * r2) * (L - x)
+            r = rng.random((2, n, d))
+            v *= w[i]
+            v += (options.c1 * r[0]) * (P - x)
+            v += (options.c2 * r[1]) * (L - x)
+            if options.vmax is not None:
+                np.minimum(np.maximum(v, -vlim, out=v), vlim, out=v)
         x += v
-        out = (x < xl) | (x > xu)
-        np.clip(x, xl, xu, out=x)
-        np.negative(v, out=v, where=out)
+        xc = np.minimum(np.maximum(x, xl), xu)
+        np.negative(v, out=v, where=xc != x)  # on a bound: reverse the velocity
+        x = xc
 
-        if options.mutation > 0:
-            pm = (1.0 - (t - 1) / T) ** (1.0 / options.mutation)
-            hit = rng.random(n) < pm
-            k = int(hit.sum())
-            if k:
-                who = rows[hit]
-                dim = rng.integers(0, d, k)
-                centre = x[who, dim]
-                delta = pm * span[dim]
-                lo = np.maximum(centre - delta, xl[dim])
-                hi = np.minimum(centre + delta, xu[dim])
-                x[who, dim] = lo + rng.random(k) * (hi - lo)
+        if options.mutation > 0 and hits[i].any():
+            who = np.flatnonzero(hits[i])
+            dim = dims[i, who]
+            centre = x[who, dim]
+            delta = pm[i] * span[dim]
+            lo = np.maximum(centre - delta, xl[dim])
+            hi = np.minimum(centre + delta, xu[dim])
+            x[who, dim] = lo + draws[i, who] * (hi - lo)
 
         f = problem.evaluate(x)
-        new_le = (f <= PF).all(axis=1)
-        new_dom = new_le & (f < PF).any(axis=1)
-        old_dom = (PF <= f).all(axis=1) & (PF < f).any(axis=1)
-        if not (np.isfinite(f).all() and np.isfinite(PF).all()):
+        le = (f <= PF).all(axis=1)
+        ge = (f >= PF).all(axis=1)
+        new_dom, old_dom = le & ~ge, ge & ~le
+        if not np.isfinite(f.sum() + PF.sum()):
             _inf_rules(f, PF, new_dom, old_dom)
-        coin = rng.random(n) < 0.5
-        replace = new_dom | (~old_dom & coin)
-        P[replace] = x[replace]
-        PF[replace] = f[replace]
+        replace = (new_dom | (~old_dom & coins[i]))[:, None]
+        P = np.where(replace, x, P)
+        PF = np.where(replace, f, PF)
         archive.update(x, f)
 
     return archive.X, archive.F

@@ -78,9 +78,32 @@ def _survive(X, F, N):
     pool = rank <= last
     cd = np.zeros(len(F))
     G = np.where(np.isfinite(F), F, 0.0)
-    cd[pool] = crowding_distance(G[pool], rank[pool])
+    cd[pool] = _crowding_2d(G[pool], rank[pool]) if F.shape[1] == 2 else crowding_distance(G[pool], rank[pool])
     keep = np.lexsort((-cd, rank))[:N]
     return X[keep], F[keep], rank[keep], cd[keep]
+
+
+def _crowding_2d(F: np.ndarray, groups: np.ndarray) -> np.ndarray:
+    """`crowding_distance` for two objectives and groups that are fronts: one sort serves both
+    objectives, since along a front f2 falls as f1 rises."""
+    n = len(F)
+    order = np.lexsort((-F[:, 1], F[:, 0], groups))
+    S, g = F[order], groups[order]
+    edge = np.ones(n, dtype=bool)
+    edge[1:-1] = (g[2:] != g[1:-1]) | (g[:-2] != g[1:-1])
+    start = np.ones(n, dtype=bool)
+    start[1:] = g[1:] != g[:-1]
+    first = np.flatnonzero(start)
+    last = np.append(first[1:], n) - 1
+    gid = np.cumsum(start) - 1
+    span = np.abs(S[last] - S[first])[gid]
+    span[span <= 0] = np.inf  # an objective without range adds nothing
+    cd = np.zeros(n)
+    cd[1:-1] = (np.abs(S[2:] - S[:-2]) / span[1:-1]).sum(axis=1)
+    cd[edge] = np.inf
+    out = np.empty(n)
+    out[order] = cd
+    return out
 
 
 def _tournament(rank, cd, size, rng):
@@ -106,6 +129,27 @@ def _offspring(X, rank, cd, n, pool_size, pm, xl, xu, options, rng):
     A, B = sbx(X[pool[i]], X[pool[j]], xl, xu, options.eta_c, options.crossover, options.crossover_var, rng)
     Y = np.concatenate([A, B])[:n]
     return polynomial_mutation(Y, xl, xu, options.eta_m, pm, rng)
+
+
+def _unique_offspring(X, rank, cd, N, pool_size, pm, xl, xu, options, rng, extra):
+    """N children none of which repeats a parent or another child (pymoo's duplicate elimination).
+
+    `extra` more are made at once and the first N distinct ones kept, so one batch usually does;
+    a short batch is topped up (at most 10 more batches, then duplicates are let through).
+    Returns the children and the fraction of duplicates in the first batch.
+    """
+    Y = _offspring(X, rank, cd, N + extra, pool_size, pm, xl, xu, options, rng)
+    dup = _duplicates(X, Y)
+    good = Y[~dup]
+    tries = 0
+    while len(good) < N and tries < 10:
+        more = _offspring(X, rank, cd, 2 * (N - len(good)) + 2, pool_size, pm, xl, xu, options, rng)
+        Z = np.concatenate([good, more])
+        good = Z[~_duplicates(X, Z)]
+        tries += 1
+    if len(good) < N:
+        good = np.concatenate([good, Y[dup][: N - len(good)]])
+    return good[:N], float(dup.mean())
 
 
 def _duplicates(X: np.ndarray, Y: np.ndarray) -> np.ndarray:
@@ -143,14 +187,13 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     X = xl + rng.random((N, d)) * (xu - xl)
     F = problem.evaluate(X)
     X, F, rank, cd = _survive(X, F, N)
+    extra = N // 4
     for _ in range(1, n_iter):
-        Y = _offspring(X, rank, cd, N, pool_size, pm, xl, xu, options, rng)
         if options.eliminate_duplicates:
-            for _ in range(10):
-                dup = _duplicates(X, Y)
-                if not dup.any():
-                    break
-                Y[dup] = _offspring(X, rank, cd, int(dup.sum()), pool_size, pm, xl, xu, options, rng)
+            Y, rate = _unique_offspring(X, rank, cd, N, pool_size, pm, xl, xu, options, rng, extra)
+            extra = max(N // 10, int(2.5 * rate * N) + 2)  # oversample by the duplicate rate just seen
+        else:
+            Y = _offspring(X, rank, cd, N, pool_size, pm, xl, xu, options, rng)
         FY = problem.evaluate(Y)
         X, F, rank, cd = _survive(np.concatenate([X, Y]), np.concatenate([F, FY]), N)
     keep = _non_dominated(F)

@@ -65,6 +65,7 @@ def _nd_finite(F: np.ndarray) -> np.ndarray:
         if len(U) > 1:
             prev_min[1:] = np.minimum.accumulate(U[:-1, 1])
         keep_u = U[:, 1] < prev_min  # rows are unique, so an equal f2 earlier means dominated
+        keep_u[0] = True  # the first in (f1, f2) order is never dominated (even if f2 is +inf)
         keep_sorted = keep_u[np.cumsum(first) - 1]
         mask = np.empty(n, dtype=bool)
         mask[order] = keep_sorted
@@ -86,7 +87,7 @@ def _nd_unique(F: np.ndarray) -> np.ndarray:
     For two objectives the indices come sorted by f1 (so by f2 descending).
     """
     n, m = F.shape
-    if m == 2 and n > 1 and np.isfinite(F).all():
+    if m == 2 and n > 1 and np.isfinite(F.sum()):
         order = np.lexsort((F[:, 1], F[:, 0]))
         S = F[order]
         first = np.ones(n, dtype=bool)
@@ -128,10 +129,45 @@ def _non_dominated(F: np.ndarray) -> np.ndarray:
     return mask
 
 
-def _rank_finite(F: np.ndarray, n_needed: int | None = None) -> np.ndarray:
-    """Front index of each row of a finite F; with `n_needed`, peeling stops once that many rows
-    are ranked and the rest get the next index (only for the sort-based path)."""
+def _rank_2d(F: np.ndarray, n_needed: int | None = None) -> np.ndarray:
+    """Fronts of a finite two-objective F by peeling one sorted copy (no re-sorting per front)."""
     n = len(F)
+    order = np.lexsort((F[:, 1], F[:, 0]))
+    S = F[order]
+    first = np.ones(n, dtype=bool)
+    first[1:] = (S[1:, 0] != S[:-1, 0]) | (S[1:, 1] != S[:-1, 1])
+    group = np.cumsum(first) - 1  # identical rows share a rank
+    f2 = S[first, 1]
+    counts = np.bincount(group)
+    rank_u = np.empty(len(f2), dtype=np.int64)
+    remaining = np.arange(len(f2))
+    k, done = 0, 0
+    while remaining.size:
+        if n_needed is not None and done >= n_needed:
+            rank_u[remaining] = k
+            break
+        g = f2[remaining]
+        prev = np.empty(len(g))
+        prev[0] = np.inf
+        np.minimum.accumulate(g[:-1], out=prev[1:])
+        nd = g < prev
+        nd[0] = True
+        rank_u[remaining[nd]] = k
+        if n_needed is not None:
+            done += int(counts[remaining[nd]].sum())
+        remaining = remaining[~nd]
+        k += 1
+    rank = np.empty(n, dtype=np.int64)
+    rank[order] = rank_u[group]
+    return rank
+
+
+def _rank_finite(F: np.ndarray, n_needed: int | None = None) -> np.ndarray:
+    """Front index of each row of a finite F; with `n_needed`, peeling may stop once that many rows
+    are ranked, the rest getting the next index."""
+    n = len(F)
+    if F.shape[1] == 2 and n > 1:
+        return _rank_2d(F, n_needed)
     rank = np.full(n, -1, dtype=np.int64)
     if n == 0:
         return rank
