@@ -17,9 +17,11 @@ How they are made (in the object frame, then placed in the world by the object's
    nor where a leg joins), legs, rails, plank edges, a crate's top rim.
 4. Candidates whose contact point is closer than `clearance` (default 0.15 m) to a hand are dropped.
 
-Steps 1–3 depend on the object only and are cached in memory per (mesh, settings) — about 1–3 s the
-first time on a built-in, 1 ms after; step 4 is per call. With the default settings and no hands the
-built-ins give: table 1 092, chair 723, plank 511, stool 262, crate 195 candidates.
+Rays are cast by trimesh, through Embree (`embreex`) when installed: 20–80 ms per built-in, against
+1–3 s for trimesh's pure-numpy fallback, which also misses some exits on thin cylinders. Steps 1–3
+depend on the object only and are cached in memory per (mesh, settings), 1 ms after the first call;
+step 4 is per call. With the default settings and no hands the built-ins give: table 1 092,
+chair 723, plank 511, stool 411, crate 195 candidates.
 """
 
 from __future__ import annotations

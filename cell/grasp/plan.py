@@ -9,9 +9,10 @@
    `ParetoSet` ranked by best compromise (`cell.grasp.pareto`).
 
 Size and spread (hands at one end, default budget, seed 0; `python -m cell.grasp.bench --object X`):
-the table's set has 40 contacts (all 40 on the exact front of its 960 candidates, which has 56),
-spread over the far edge's rim and the two far legs; the chair's 51 (47 on the exact front of 67)
-run along the whole back rail and posts; stool 23/23, plank 5/5, crate 4/4.
+the table's set has about 40 contacts (nearly all on the exact front of its 960 candidates, which
+has 56), spread over the far edge's rim and the two far legs; the chair's about 50 (on its exact
+front of 67) run along the whole back rail and posts; stool 32/32, plank 5/5, crate 4/4.
+`algorithm="exhaustive"` gives the exact front of the candidate set.
 """
 
 from __future__ import annotations
