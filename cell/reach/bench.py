@@ -5,7 +5,8 @@
 IK: N reachable targets per robot, the TCP poses of uniform random arm configurations; a target
 counts as solved when the solver says so, an independent FK check confirms 1e-4 m / 1e-3 rad, the
 answer is within the joint limits and it took at most `budget` seconds of wall time. Peers, run
-side by side in this process on their own FK of the same configurations: a plain Pinocchio damped
+side by side in this process on their own FK of the same configurations (rows by wall clock, and by
+this thread's CPU time, which a loaded machine disturbs less): a plain Pinocchio damped
 least squares (fixed damping 1e-6, q clipped to the limits, 20 restarts, the same budget), and
 `roboticstoolbox` `ik_LM` (C++) if it is installed (`pip install roboticstoolbox-python`: it
 leaves pin/coal as they are). Collision: one `CollisionChecker.check` with a table, the floor, the
@@ -43,26 +44,33 @@ def _errors(M: np.ndarray, T: np.ndarray) -> tuple[float, float]:
             float(np.linalg.norm(pin.log3(T[:3, :3].T @ M[:3, :3]))))
 
 
-def _row(times: list[float], solved: list[bool]) -> tuple[float, float]:
-    return 100.0 * np.mean(solved), 1e3 * float(np.median(times))
+def _timed(fn, *args, **kwargs):
+    """(fn(...), wall s, this thread's CPU s)."""
+    wall, cpu = time.perf_counter(), time.thread_time()
+    out = fn(*args, **kwargs)
+    return out, time.perf_counter() - wall, time.thread_time() - cpu
+
+
+def _row(walls, cpus, correct, budget: float) -> dict:
+    """Success % within the budget and median ms, by wall clock and by CPU time."""
+    walls, cpus, correct = np.array(walls), np.array(cpus), np.array(correct)
+    return {"wall": (100.0 * np.mean(correct & (walls <= budget)), 1e3 * np.median(walls)),
+            "cpu": (100.0 * np.mean(correct & (cpus <= budget)), 1e3 * np.median(cpus))}
 
 
 def bench_cell(r: Robot, targets: np.ndarray, budget: float) -> tuple[float, float]:
-    """(success %, median ms) of `cell.ik.solve` on (n, 4, 4) targets."""
+    """`_row` of `cell.ik.solve` on (n, 4, 4) targets."""
     options = ik.IKOptions(time_budget=budget)
     for T in targets[:5]:
         ik.solve(r, T, seed=0, options=options)          # build the per-robot caches first
-    times, solved = [], []
+    walls, cpus, correct = [], [], []
     for k, T in enumerate(targets):
-        start = time.perf_counter()
-        res = ik.solve(r, T, seed=k, options=options)
-        elapsed = time.perf_counter() - start
+        res, wall, cpu = _timed(ik.solve, r, T, seed=k, options=options)
         position, rotation = _errors(r.tcp_pose(res.q), T)
         within = bool(np.all(res.q >= r.lower) and np.all(res.q <= r.upper))
-        times.append(elapsed)
-        solved.append(res.success and within and position < POSITION_TOL and
-                      rotation < ROTATION_TOL and elapsed <= budget)
-    return _row(times, solved)
+        walls.append(wall), cpus.append(cpu)
+        correct.append(res.success and within and position < POSITION_TOL and rotation < ROTATION_TOL)
+    return _row(walls, cpus, correct, budget)
 
 
 def dls(r: Robot, T: np.ndarray, rng: np.random.Generator, budget: float, restarts: int = 20,
@@ -74,6 +82,8 @@ def dls(r: Robot, T: np.ndarray, rng: np.random.Generator, budget: float, restar
     start = time.perf_counter()
     for _ in range(restarts + 1):
         for _ in range(iterations):
+            if time.perf_counter() - start > budget:
+                return q
             pin.forwardKinematics(model, data, q)
             dMi = target.actInv(pin.updateFramePlacement(model, data, fid))
             err = pin.log6(dMi).vector
@@ -82,27 +92,23 @@ def dls(r: Robot, T: np.ndarray, rng: np.random.Generator, budget: float, restar
             J = pin.Jlog6(dMi) @ pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL)
             v = -J.T @ np.linalg.solve(J @ J.T + damping * np.eye(6), err)
             q = np.clip(pin.integrate(model, q, v), r.lower, r.upper)
-        if time.perf_counter() - start > budget:
-            return q
         q = random_arm_q(r, 1, rng)[0]
     return q
 
 
 def bench_dls(r: Robot, targets: np.ndarray, budget: float, seed: int) -> tuple[float, float]:
     rng = np.random.default_rng(seed)
-    times, solved = [], []
+    walls, cpus, correct = [], [], []
     for T in targets:
-        start = time.perf_counter()
-        q = dls(r, T, rng, budget)
-        elapsed = time.perf_counter() - start
+        q, wall, cpu = _timed(dls, r, T, rng, budget)
         position, rotation = _errors(r.tcp_pose(q), T)
-        times.append(elapsed)
-        solved.append(position < POSITION_TOL and rotation < ROTATION_TOL and elapsed <= budget)
-    return _row(times, solved)
+        walls.append(wall), cpus.append(cpu)
+        correct.append(position < POSITION_TOL and rotation < ROTATION_TOL)
+    return _row(walls, cpus, correct, budget)
 
 
 def bench_rtb(name: str, Q: np.ndarray, budget: float):
-    """(success %, median ms) of roboticstoolbox `ik_LM`, or None if it is not installed.
+    """`_row` of roboticstoolbox `ik_LM`, or None if it is not installed.
 
     Its own models, offline: the Panda from its URDF data (flange `panda_link8`), the UR5 from DH."""
     try:
@@ -112,18 +118,16 @@ def bench_rtb(name: str, Q: np.ndarray, budget: float):
     arm = {"panda": lambda: rtb.models.Panda().ets(), "ur5": lambda: rtb.models.DH.UR5().ets()}[name]()
     lower, upper = arm.qlim
     Q = np.clip(Q[:, :arm.n], lower, upper)
-    times, solved = [], []
+    walls, cpus, correct = [], [], []
     for q in Q:
         T = arm.eval(q)
-        start = time.perf_counter()
-        sol = arm.ik_LM(T, tol=1e-10, joint_limits=True)
-        elapsed = time.perf_counter() - start
+        sol, wall, cpu = _timed(arm.ik_LM, T, tol=1e-10, joint_limits=True)
         position, rotation = _errors(arm.eval(sol.q), T)
         within = bool(np.all(sol.q >= lower - 1e-9) and np.all(sol.q <= upper + 1e-9))
-        times.append(elapsed)
-        solved.append(bool(sol.success) and within and position < POSITION_TOL and
-                      rotation < ROTATION_TOL and elapsed <= budget)
-    return _row(times, solved)
+        walls.append(wall), cpus.append(cpu)
+        correct.append(bool(sol.success) and within and position < POSITION_TOL and
+                       rotation < ROTATION_TOL)
+    return _row(walls, cpus, correct, budget)
 
 
 def bench_collision(r: Robot, n: int, rng: np.random.Generator) -> tuple[float, float, float]:
@@ -174,12 +178,14 @@ def main(argv=None) -> int:
         collisions[name] = bench_collision(r, 300, np.random.default_rng(args.seed))
     print(f"IK on {args.n} random reachable targets per robot (FK of uniform random q), tolerances "
           f"{POSITION_TOL:g} m / {ROTATION_TOL:g} rad, limits enforced, {args.budget * 1e3:g} ms budget")
-    print(f"| solver | Panda success / median | UR5 success / median |\n|---|---|---|")
-    for solver, cells in rows.items():
-        if all(v is None for v in cells.values()):
-            print(f"| {solver} | not installed | not installed |")
-            continue
-        print(f"| {solver} | " + " | ".join(f"{cells[n][0]:.1f} % / {cells[n][1]:.2f} ms" for n in names) + " |")
+    for clock, title in (("wall", "wall clock"), ("cpu", "this thread's CPU time")):
+        print(f"\nBy {title}:\n| solver | Panda success / median | UR5 success / median |\n|---|---|---|")
+        for solver, cells in rows.items():
+            if all(v is None for v in cells.values()):
+                print(f"| {solver} | not installed | not installed |")
+                continue
+            print(f"| {solver} | " + " | ".join(
+                f"{cells[n][clock][0]:.1f} % / {cells[n][clock][1]:.2f} ms" for n in names) + " |")
     print("\nOne collision check (table, floor, person, object mesh), 300 random q, median:")
     for name, (full, first, hits) in collisions.items():
         print(f"  {name}: check {full:.0f} µs, check(first=True) {first:.0f} µs, {hits:.0f} % colliding")

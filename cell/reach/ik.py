@@ -169,10 +169,10 @@ def _starts(robot, work, target, q0, seed, options):
     if closed is not None and closed.complete:
         yield from closed_form_starts(work.q_home if q0 is None else _start(robot, q0))
         return
-    order = work.nearest(target)
+    d = work.distances(target)
     if q0 is None:
         q_ref = work.q_home.copy()
-        q_ref[:n], order = order[0], order[1:]
+        q_ref[:n] = work.Q[d.argmin()]
     else:
         q_ref = _start(robot, q0)
     if closed is not None:
@@ -183,7 +183,7 @@ def _starts(robot, work, target, q0, seed, options):
             yield from closed_form_starts(q_ref, q7=[q7])
     else:
         yield q_ref
-    rng = None
+    rng, order = None, work.nearest(d)[0 if q0 is not None else 1:]
     for restart in range(1, options.max_restarts + 1):
         q = q_ref.copy()
         if restart <= len(order):
@@ -199,8 +199,8 @@ class _Workspace:
 
     The seed library is a fixed table of arm configurations and their TCP poses, the first
     `library_size` points of an unscrambled Halton sequence over the arm's joint box (no random draw);
-    `nearest` ranks them by ‖p − pt‖² + `rotation_weight`·‖R − Rt‖_F² (m², rotation weighted as
-    if 1 rad ≈ 0.3 m) and restarts begin at the `tries` nearest, nearest first.
+    `distances` ranks them by ‖p − pt‖² + `rotation_weight`·‖R − Rt‖_F² (m²; ‖R − Rt‖_F² ≈ 2θ² for
+    a small angle θ, so 1 rad weighs as ≈ 0.45 m) and restarts begin at the `tries` nearest.
     Not thread-safe: one workspace per robot and process.
     """
 
@@ -235,12 +235,15 @@ class _Workspace:
         self.features = np.hstack([p, self.rotation_weight * poses[:, :3, :3].reshape(-1, 9)])
         self.offsets = np.einsum("ij,ij->i", p, p)
 
-    def nearest(self, target: pin.SE3) -> np.ndarray:
-        """(tries, n_arm) library configurations whose TCP poses are nearest `target`, nearest first."""
+    def distances(self, target: pin.SE3) -> np.ndarray:
+        """(library_size,) distance of each library pose to `target`, up to a common constant."""
         if self.Q is None:
             self._build_library()
-        d = self.offsets - 2.0 * (self.features @ np.concatenate(
+        return self.offsets - 2.0 * (self.features @ np.concatenate(
             [target.translation, target.rotation.reshape(9)]))
+
+    def nearest(self, d: np.ndarray) -> np.ndarray:
+        """(tries, n_arm) library configurations of the smallest `distances`, nearest first."""
         best = np.argpartition(d, self.tries)[:self.tries]
         return self.Q[best[np.argsort(d[best])]]
 
