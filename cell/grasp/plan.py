@@ -61,7 +61,8 @@ def objective_values(name, obj, hands, cand, *, accel=2.0, ang_accel=2.0, mu=0.5
 
 def plan_contacts(obj, hands, *, objectives=("area", "com_distance", "inertial_load"), algorithm="mopso",
                   pop_size=100, n_iter=100, seed=None, max_opening=0.08, clearance=0.15, finger_depth=0.04,
-                  accel=2.0, ang_accel=2.0, mu=0.5, require_closure=False, **options) -> ParetoSet:
+                  spacing=0.02, accel=2.0, ang_accel=2.0, mu=0.5, require_closure=False,
+                  **options) -> ParetoSet:
     """Pareto set of robot contacts on `obj` (a `GraspObject`) held by `hands`.
 
     hands : `cell.contact.Hands` or (2, 3) array, left and right hand, m, world frame
@@ -69,9 +70,11 @@ def plan_contacts(obj, hands, *, objectives=("area", "com_distance", "inertial_l
         minimised; force_closure ε maximised); one name optimises that metric alone
     algorithm, pop_size, n_iter, seed, **options : passed to `cell.moo.minimize` (budget pop_size·n_iter);
         algorithm="exhaustive" evaluates every candidate instead (the exact Pareto set)
-    max_opening, clearance, finger_depth : m, see `cell.contact.generate_candidates`
+    max_opening, clearance, finger_depth, spacing : m, see `cell.contact.generate_candidates`
     accel (m/s²), ang_accel (rad/s²) : post-grasp motions of `inertial_load`; mu : friction coefficient
     require_closure : keep only candidates with force closure (ε > 0) with the hands
+    `force_closure` (objective or filter) costs one 6-D convex hull per candidate, about 5–20 ms
+    each: seconds for a built-in at the default spacing; a coarser `spacing` (e.g. 0.05) cuts it.
     Raises `HandsError`, `NoCandidates`, `UnknownName` (objective), `GraspSettingsError`.
     """
     names = _objective_names(objectives)
@@ -82,7 +85,7 @@ def plan_contacts(obj, hands, *, objectives=("area", "com_distance", "inertial_l
     hands = check_hands(obj, hands)
     clock.lap("hands")
     cand = generate_candidates(obj, hands, max_opening=max_opening, clearance=clearance,
-                               finger_depth=finger_depth)
+                               finger_depth=finger_depth, spacing=spacing)
     clock.lap("candidates")
     kwargs = dict(accel=accel, ang_accel=ang_accel, mu=mu)
     values = {name: objective_values(name, obj, hands, cand, **kwargs) for name in names}

@@ -131,8 +131,11 @@ def test_a_single_objective_finds_the_best_candidate_for_it():
 def test_force_closure_filter_keeps_only_closing_contacts():
     obj = cell.load_object("chair")
     pareto = plan_contacts(obj, HANDS_AT_ONE_END["chair"], objectives=("area", "force_closure"), seed=0,
-                           n_iter=10, require_closure=True)
+                           n_iter=10, require_closure=True, spacing=0.06)
     assert len(pareto) and (pareto.objectives["force_closure"] > 0).all()
+    every = plan_contacts(obj, HANDS_AT_ONE_END["chair"], objectives=("force_closure",),
+                          algorithm="exhaustive", spacing=0.06)
+    assert (every.pool.values["force_closure"] == 0).any()  # the filter had something to drop
 
 
 def test_hands_object_is_accepted_and_keeps_its_side():
