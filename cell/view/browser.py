@@ -54,8 +54,12 @@ SERVER_START_TIMEOUT = 30.0
 SERVER_PORT_TRIES = 5
 """zmq ports tried before giving up (a free port can be taken between picking and binding it)."""
 
+APP_WINDOW_MARGIN = (0, 56)
+"""px, window size minus page size of Chromium's headless app window (Chromium 156): the first guess;
+a different page size is measured and the browser restarted once with the right window."""
+
 _window_margin: dict[str, tuple[int, int]] = {}
-"""Per executable: window size minus page size (px) that its headless app window takes, measured once."""
+"""Per executable: the margin measured in this process."""
 
 
 def find_chromium(executable: str | os.PathLike | None = None) -> str:
@@ -149,7 +153,7 @@ class Browser:
 
     # --- lifecycle -------------------------------------------------------------------------------
     def _start(self, port):
-        margin = _window_margin.get(self.executable, (0, 0))
+        margin = _window_margin.get(self.executable, APP_WINDOW_MARGIN)
         for attempt in range(2):  # the app window's frame may take some pixels: measure, restart once
             self.vis = meshcat.Visualizer(window=_Window(*self._start_server(port), self.timeout,
                                                          self._check_alive))

@@ -9,15 +9,22 @@ the `draw_*` functions, which also work alone. Colours are in `COLOURS`, the one
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from typing import Any
 
+import coal
 import meshcat.geometry as mg
 import meshcat.transformations as tf
 import numpy as np
+import pinocchio as pin
 import trimesh
+from pinocchio.visualize import MeshcatVisualizer
 
+from cell.contact import check_hands
 from cell.errors import SceneError
+from cell.reach.human import human_body
+from cell.reach.robots import robot as named_robot
 
 COLOURS: dict[str, tuple[float, float, float]] = {
     "object": (0.80, 0.58, 0.32),       # wood
@@ -128,9 +135,7 @@ def scene_from_scenario(scenario, *, robot=None, q=None) -> Scene:
     """The `Scene` of a `Scenario` before planning: the robot (default `cell.robot(scenario.robot)`)
     at `q` (default its home configuration), no candidates."""
     if robot is None:
-        from cell.reach import robot as load
-
-        robot = load(scenario.robot)
+        robot = named_robot(scenario.robot)
     return Scene(mesh=scenario.object.mesh, hands=scenario.hands,
                  toward_person=_toward_person(scenario), obstacles=scenario.obstacles, robot=robot,
                  base_pose=scenario.base_pose, q=robot.q_home if q is None else q, name=scenario.name)
@@ -193,8 +198,6 @@ def draw_object(vis, mesh: trimesh.Trimesh, colour=COLOURS["object"]) -> None:
 def draw_hands(vis, hands, toward_person, colour=COLOURS["human"]) -> None:
     """The person's hands and forearms at `vis/human/<name>`: the very capsules the collision check
     uses (`cell.reach.human.human_body`). hands : (2, 3) m, world; toward_person : (3,) world."""
-    from cell.reach.human import human_body
-
     body = human_body(hands, toward_person)
     for name, a, b, r in zip(body.names, body.starts, body.ends, body.radii):
         draw_capsule(vis["human"][name], a, b, r, colour)
@@ -266,18 +269,9 @@ def draw_approach(vis, pregrasp_pose, tcp_pose, colour=COLOURS["chosen"]) -> Non
 def draw_robot(vis, robot, base_pose, q, colour=COLOURS["robot"]):
     """The robot's visual meshes in `colour` at `vis/robot`, placed by `base_pose` (4, 4) oMbase, at
     `q` (nq,); return the `pinocchio.visualize.MeshcatVisualizer` (to move it: `.display(q)`)."""
-    import coal
-    import pinocchio as pin
-    from pinocchio.visualize import MeshcatVisualizer
-
     q = _array(q, (robot.model.nq,), "q")
-    # meshcat ignores the material of a Collada file: draw the triangles Pinocchio loaded instead
-    # (already scaled), on a copy, so the robot's own model stays as it is
-    visual_model = robot.visual_model.copy()
-    for geometry in visual_model.geometryObjects:
-        if isinstance(geometry.geometry, coal.BVHModelBase):
-            geometry.meshPath, geometry.meshScale = "", np.ones(3)
-    viz = MeshcatVisualizer(robot.model, pin.GeometryModel(), visual_model)
+    viz = RobotVisualizer(robot.model, pin.GeometryModel(), robot.visual_model)
+    viz.triangles = robot_triangles(robot)
     viz.initViewer(viewer=vis)
     viz.loadViewerModel(rootNodeName="robot", visual_color=[*colour, 1.0])
     vis["robot"].set_transform(_array(base_pose, (4, 4), "base_pose"))
@@ -285,10 +279,39 @@ def draw_robot(vis, robot, base_pose, q, colour=COLOURS["robot"]):
     return viz
 
 
+class RobotVisualizer(MeshcatVisualizer):
+    """Pinocchio's MeshcatVisualizer, loading each mesh from `triangles` (name → `robot_triangles`)
+    in one colour: meshcat ignores the material given to a Collada file, so those cannot be recoloured."""
+
+    triangles: dict = {}
+
+    def loadViewerGeometryObject(self, geometry_object, geometry_type, color=None):
+        if geometry_object.name not in self.triangles or color is None:
+            return super().loadViewerGeometryObject(geometry_object, geometry_type, color)
+        vertices, faces = self.triangles[geometry_object.name]
+        node = self.viewer[self.getViewerNodeName(geometry_object, geometry_type)]
+        node.set_object(mg.TriangularMeshGeometry(vertices, faces), _material(color[:3]))
+
+
+@functools.lru_cache(maxsize=8)
+def robot_triangles(robot) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Visual mesh name → (vertices (v, 3) float32 in the mesh's own units, faces (f, 3) uint32), from
+    the meshes Pinocchio loaded (coal BVH models), computed once per robot."""
+    triangles = {}
+    for geometry in robot.visual_model.geometryObjects:
+        mesh = geometry.geometry
+        if isinstance(mesh, coal.BVHModelBase) and mesh.num_tris > 0:
+            faces = np.empty((mesh.num_tris, 3), dtype=np.uint32)
+            for k in range(mesh.num_tris):
+                t = mesh.tri_indices(k)
+                faces[k] = t[0], t[1], t[2]
+            vertices = np.asarray(mesh.vertices()) / np.asarray(geometry.meshScale)  # re-scaled on display
+            triangles[geometry.name] = vertices.astype(np.float32), faces
+    return triangles
+
+
 def robot_points(robot, base_pose, q) -> np.ndarray:
     """(k, 3) m, world: the origin of every visual mesh of `robot` at `q`, placed by `base_pose`."""
-    import pinocchio as pin
-
     data, geometry_data = robot.model.createData(), pin.GeometryData(robot.visual_model)
     pin.forwardKinematics(robot.model, data, np.asarray(q, dtype=float))
     pin.updateGeometryPlacements(robot.model, data, robot.visual_model, geometry_data)
@@ -298,14 +321,10 @@ def robot_points(robot, base_pose, q) -> np.ndarray:
 
 def human_body_of(scene: Scene):
     """The `HumanBody` capsules drawn for `scene` (world frame)."""
-    from cell.reach.human import human_body
-
     return human_body(scene.hands, scene.toward_person)
 
 
 def _toward_person(scenario) -> np.ndarray:
-    from cell.contact import check_hands
-
     return check_hands(scenario.object, scenario.hands, toward_person=scenario.toward_person).toward_person
 
 
