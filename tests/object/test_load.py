@@ -61,6 +61,14 @@ def test_scale_turns_a_millimetre_mesh_into_metres(tmp_path):
     np.testing.assert_allclose(np.diag(obj.inertia), 3.0 / 12 * np.array([0.13, 0.10, 0.05]), rtol=1e-9)
 
 
+@pytest.mark.parametrize("suffix", ["stl", "obj", "ply", "glb"])
+def test_every_mesh_format_trimesh_reads_gives_the_same_mass_properties(tmp_path, suffix):
+    path = tmp_path / f"box.{suffix}"
+    trimesh.creation.box(extents=[1.0, 2.0, 3.0]).export(path)
+    obj = load_object(path, mass=12.0)
+    np.testing.assert_allclose(obj.inertia, np.diag([13.0, 10.0, 5.0]), atol=1e-6)
+
+
 def test_builtin_cache_is_not_shared_with_callers():
     first = load_object("plank")
     first.mesh.apply_translation([5.0, 0.0, 0.0])
