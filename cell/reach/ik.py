@@ -32,7 +32,6 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 from scipy.linalg.lapack import dposv
-from scipy.stats import qmc
 
 from cell.errors import InputError
 from cell.reach.robots import RIGID_TOL, Robot, rigid_error
@@ -223,8 +222,7 @@ class _Workspace:
 
     def _build_library(self):
         library_size = self.library_size
-        self.Q = qmc.scale(qmc.Halton(self.n_arm, scramble=False).random(library_size + 1)[1:],
-                           self.lower, self.upper)
+        self.Q = self.lower + (self.upper - self.lower) * _halton(library_size, self.n_arm)
         q, poses = self.q_home.copy(), np.empty((library_size, 4, 4))
         for i, qa in enumerate(self.Q):
             q[:self.n_arm] = qa
@@ -286,6 +284,22 @@ class _Workspace:
                 new[free] = qa[free] - dqf
             qa = np.minimum(np.maximum(new, self.lower), self.upper)
         return IKResult(False, q, position_error, rotation_error, 0, 0), iteration
+
+
+def _halton(n: int, dim: int) -> np.ndarray:
+    """(n, dim) points 1..n of the unscrambled Halton sequence in [0, 1)^dim (bases: the first primes).
+
+    Written out (a few lines) because importing `scipy.stats.qmc` for it costs over a second."""
+    primes = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37][:dim]
+    index = np.arange(1, n + 1)
+    points = np.zeros((n, dim))
+    for j, base in enumerate(primes):
+        i, f = index.copy(), 1.0
+        while np.any(i > 0):
+            f /= base
+            points[:, j] += f * (i % base)
+            i //= base
+    return points
 
 
 @functools.cache
