@@ -6,7 +6,8 @@ objective over the archive's extent, widened by `inflation` × its range on each
 follows the archive as it moves (adaptive). When the archive overflows, points are removed from the
 most crowded hypercubes first; leaders are drawn by roulette over occupied hypercubes with
 probability ∝ 1 / count^pressure (Coello's fitness 10 / count is pressure 1), then uniformly within
-the chosen hypercube.
+the chosen hypercube. With `truncation="crowding"` an overflowing archive instead loses its least
+crowded points first (crowding distance, as SMPSO's archive); the grid still serves the leaders.
 """
 
 from __future__ import annotations
@@ -38,14 +39,17 @@ class GridArchive:
         keep = _nd_unique(F)
         X, F = X[keep], F[keep]
         excess = len(F) - self.capacity
+        cells = None
         if excess > 0:
             if self.truncation == "grid":
-                keep = self._truncate(self._grid(F), excess)
+                cells = self._grid(F)
+                keep = self._truncate(cells, excess)
+                cells = cells[keep]  # the grid of the full set, until the next update
             else:
                 keep = _crowding_truncate(F, excess, sorted_2d=F.shape[1] == 2 and np.isfinite(F).all())
             X, F = X[keep], F[keep]
         self.X, self.F = X, F
-        self._cells = self._grid(F)
+        self._cells = self._grid(F) if cells is None else cells
         # occupied hypercubes, for the leaders' roulette: members sorted by cell, runs, weights
         order = np.argsort(self._cells, kind="stable")
         c = self._cells[order]

@@ -237,3 +237,9 @@ def _plot(directory, problems, fronts, first_sets, columns) -> None:
         fig.tight_layout()
         fig.savefig(os.path.join(directory, f"{name}.png"), dpi=110)
         plt.close(fig)
+
+
+if __name__ == "__main__":  # python -m cell.moo.bench ... is `cell bench ...`
+    from cell.cli import main
+
+    raise SystemExit(main(["bench", *sys.argv[1:]]))

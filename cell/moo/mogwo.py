@@ -65,11 +65,17 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
         a = options.a_start - (options.a_start - options.a_end) * (t - 1) / T
         lead = _three_leaders(archive, n, options.pressure, rng)
         r = rng.random((2, 3, n, d))
-        A = 2.0 * a * r[0] - a
-        C = 2.0 * r[1]
+        A = (2.0 * a) * r[0] - a
         Xl = archive.X[lead]  # (3, n, d)
-        X = (Xl - A * np.abs(C * Xl - X)).mean(axis=0)
-        np.clip(X, xl, xu, out=X)
+        D = 2.0 * r[1]  # C
+        D *= Xl
+        D -= X
+        np.abs(D, out=D)
+        D *= A
+        np.subtract(Xl, D, out=D)
+        X = D.sum(axis=0)
+        X *= 1.0 / 3.0
+        np.minimum(np.maximum(X, xl, out=X), xu, out=X)
         archive.update(X, problem.evaluate(X))
     return archive.X, archive.F
 

@@ -11,9 +11,19 @@ of the paper perturbs one component of a particle by up to ±pm·(xu − xl), wi
 pm = (1 − t/T)^(1/mutation): the whole swarm early on, rarely at the end. pbest is replaced when the
 new position dominates it, kept when it dominates the new one, and chosen at random otherwise.
 
-`velocity="smpso"` adds the velocity constriction of SMPSO (Nebro et al. 2009): c1, c2 ~ U(1.5, 2.5)
-per particle and step, the constriction factor χ = 2 / (2 − φ − √(φ² − 4φ)) for φ = c1 + c2 > 4
-(else 1) applied to the new velocity, and each component's velocity limited to ±(xu − xl)/2.
+Two published refinements are options (both off by default, both used by `cell bench`):
+
+- `velocity="smpso"`: the velocity update of SMPSO (Nebro et al. 2009, as in jMetal): c1, c2 ~
+  U(1.5, 2.5) and r1, r2 ~ U(0, 1) drawn per particle and step (one value for all components), the
+  constriction factor χ = 2 / (2 − φ − √(φ² − 4φ)) for φ = c1 + c2 > 4 (else 1) applied to the
+  whole new velocity (w included), and each component's velocity limited to ±(xu − xl)/2.
+- `archive="crowding"`: the archive overflows by removing the least crowded points first (SMPSO's
+  crowding-distance archive) instead of from the most crowded hypercubes; leaders still come from
+  the grid roulette.
+
+At 10 000 evaluations the plain update is weak on many-variable problems (ZDT1: IGD ≈ 0.9): with
+w = 0.9 and c1 = c2 = 2 and no velocity limit the swarm is unstable and piles onto the bounds.
+`vmax` sets a velocity limit (a fraction of xu − xl) for either update.
 """
 
 from __future__ import annotations
@@ -35,7 +45,10 @@ class MOPSOOptions:
     pressure : leader roulette weight 1/count^pressure (1 = Coello's 10/count).
     w_start, w_end : inertia weight, linear over the run. c1, c2 : cognitive, social factors.
     mutation : Coello's mutation rate (pm = (1 − t/T)^(1/mutation)); 0 switches mutation off.
-    velocity : "coello" (the paper's update) or "smpso" (SMPSO's constriction and velocity limit).
+    velocity : "coello" (the paper's update) or "smpso" (SMPSO's constriction; c1, c2 then unused).
+    archive : "grid" (truncation in the most crowded hypercubes, the paper's) or "crowding".
+    vmax : velocity limit per component as a fraction of (xu − xl); None: no limit for "coello",
+        1/2 for "smpso".
     """
 
     archive_size: int | None = None
@@ -62,6 +75,10 @@ class MOPSOOptions:
             raise InputError(f"mutation must be >= 0, got {self.mutation!r}")
         if self.velocity not in ("coello", "smpso"):
             raise InputError(f"velocity must be 'coello' or 'smpso', got {self.velocity!r}")
+        if self.archive not in ("grid", "crowding"):
+            raise InputError(f"archive must be 'grid' or 'crowding', got {self.archive!r}")
+        if self.vmax is not None and not self.vmax > 0:
+            raise InputError(f"vmax must be > 0 or None, got {self.vmax!r}")
 
 
 def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: MOPSOOptions):
@@ -72,6 +89,7 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     xl, xu = problem.xl, problem.xu
     span = xu - xl
     n, d = pop_size, problem.n_var
+    smpso = options.velocity == "smpso"
     archive = GridArchive(options.archive_size or pop_size, options.n_div, options.inflation, rng, options.archive)
 
     x = xl + rng.random((n, d)) * span
@@ -79,9 +97,8 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     f = problem.evaluate(x)
     P, PF = x.copy(), f.copy()
     archive.update(x, f)
-    smpso = options.velocity == "smpso"
-    vmax = span / 2.0
-    vlim = span * (options.vmax if options.vmax is not None else 0.5)
+    limit = options.vmax if options.vmax is not None else (0.5 if smpso else None)
+    vlim = None if limit is None else span * limit
     T = max(n_iter - 1, 1)
     steps = np.arange(1, n_iter)
     w = options.w_start - (options.w_start - options.w_end) * (steps - 1) / max(T - 1, 1)
@@ -106,14 +123,13 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
             v *= inertia[i]
             v += cognitive[i] * (P - x)
             v += social[i] * (L - x)
-            np.minimum(np.maximum(v, -vmax, out=v), vmax, out=v)
         else:
             r = rng.random((2, n, d))
             v *= w[i]
             v += (options.c1 * r[0]) * (P - x)
             v += (options.c2 * r[1]) * (L - x)
-            if options.vmax is not None:
-                np.minimum(np.maximum(v, -vlim, out=v), vlim, out=v)
+        if vlim is not None:
+            np.minimum(np.maximum(v, -vlim, out=v), vlim, out=v)
         x += v
         xc = np.minimum(np.maximum(x, xl), xu)
         np.negative(v, out=v, where=xc != x)  # on a bound: reverse the velocity

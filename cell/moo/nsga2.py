@@ -77,7 +77,7 @@ def _survive(X, F, N):
     last = rank[order[N - 1]]
     pool = rank <= last
     cd = np.zeros(len(F))
-    G = np.where(np.isfinite(F), F, 0.0)
+    G = F if np.isfinite(F.sum()) else np.where(np.isfinite(F), F, 0.0)
     cd[pool] = _crowding_2d(G[pool], rank[pool]) if F.shape[1] == 2 else crowding_distance(G[pool], rank[pool])
     keep = np.lexsort((-cd, rank))[:N]
     return X[keep], F[keep], rank[keep], cd[keep]
@@ -114,7 +114,7 @@ def _tournament(rank, cd, size, rng):
     """
     n = len(rank)
     reps = -(-2 * size // n)
-    ab = np.concatenate([rng.permutation(n) for _ in range(reps)])[: 2 * size]
+    ab = rng.permuted(np.broadcast_to(np.arange(n), (reps, n)), axis=1).ravel()[: 2 * size]
     a, b = ab[:size], ab[size:]
     a_wins = (rank[a] < rank[b]) | ((rank[a] == rank[b]) & (cd[a] >= cd[b]))
     return np.where(a_wins, a, b)

@@ -40,8 +40,8 @@ def sbx(A: np.ndarray, B: np.ndarray, xl, xu, eta: float, prob: float, prob_var:
 
     mid = 0.5 * (y1 + y2)
     half = 0.5 * diff
-    c1 = np.clip(mid - betaq(1.0 + 2.0 * (y1 - lo) / diff) * half, lo, hi)
-    c2 = np.clip(mid + betaq(1.0 + 2.0 * (hi - y2) / diff) * half, lo, hi)
+    c1 = np.minimum(np.maximum(mid - betaq(1.0 + 2.0 * (y1 - lo) / diff) * half, lo), hi)
+    c2 = np.minimum(np.maximum(mid + betaq(1.0 + 2.0 * (hi - y2) / diff) * half, lo), hi)
     swap = w < 0.5
     C1[rows, cols] = np.where(swap, c2, c1)
     C2[rows, cols] = np.where(swap, c1, c2)
@@ -76,5 +76,5 @@ def polynomial_mutation(X: np.ndarray, xl, xu, eta: float, prob_var: float,
     xyp = xy**p
     val = np.where(low, 2.0 * u + (1.0 - 2.0 * u) * xyp, 2.0 * (1.0 - u) + 2.0 * (u - 0.5) * xyp)
     vp = val ** (1.0 / p)
-    Y[rows, cols] = np.clip(x + np.where(low, vp - 1.0, 1.0 - vp) * span, lo, hi)
+    Y[rows, cols] = np.minimum(np.maximum(x + np.where(low, vp - 1.0, 1.0 - vp) * span, lo), hi)
     return Y

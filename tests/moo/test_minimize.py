@@ -57,6 +57,25 @@ def test_duck_typed_problem_with_inf_points(alg):
     assert np.isfinite(r.F).all()
 
 
+@pytest.mark.parametrize("alg", ALGS)
+def test_a_fixed_variable_xl_equal_xu_stays_fixed(alg):
+    r = minimize(Duck(xl=(-1.0, 0.25), xu=(1.0, 0.25)), alg, pop_size=20, n_iter=10, seed=3)
+    assert (r.X[:, 1] == 0.25).all() and np.isfinite(r.F).all()
+
+
+def test_options_are_checked_and_kept_in_the_result():
+    r = minimize(SCH(), "mopso", pop_size=10, n_iter=3, seed=0, velocity="smpso", archive="crowding")
+    assert r.options.velocity == "smpso" and r.options.archive == "crowding"
+    with pytest.raises(InputError, match="velocity must be"):
+        minimize(SCH(), velocity="fast")
+    with pytest.raises(InputError, match="selection must be in"):
+        minimize(SCH(), "nsga2", selection=0.0)
+    with pytest.raises(UnknownName, match="option of nsga2 'mutation_rate'; known: .*mutation"):
+        minimize(SCH(), "nsga2", mutation_rate=0.1)
+    with pytest.raises(InputError, match="n_iter"):
+        minimize(SCH(), n_iter=0)
+
+
 def test_bad_inputs_raise_value_errors_naming_the_argument():
     with pytest.raises(ProblemError, match="xl has shape"):
         minimize(Duck(xl=(0.0, 0.0, 0.0)))
@@ -64,6 +83,8 @@ def test_bad_inputs_raise_value_errors_naming_the_argument():
         minimize(Duck(xl=(0.0, 2.0), xu=(1.0, 1.0)))
     with pytest.raises(ProblemError, match=r"returned shape \(20, 3\)"):
         minimize(Duck(F=lambda X: np.zeros((len(X), 3))), pop_size=20)
+    with pytest.raises(ProblemError, match="has no attribute 'evaluate'"):
+        minimize(type("NoEval", (), {"n_var": 1, "n_obj": 2, "xl": [0.0], "xu": [1.0]})())
     with pytest.raises(ProblemError, match="NaN in row 3"):
         minimize(Duck(F=lambda X: np.where(np.arange(len(X))[:, None] == 3, np.nan, X)), pop_size=20)
     with pytest.raises(UnknownName, match="unknown algorithm 'pso'"):

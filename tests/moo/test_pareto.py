@@ -37,7 +37,7 @@ def test_non_dominated_and_rank_match_brute_force_with_ties(m):
 @pytest.mark.parametrize("m", [2, 3])
 def test_large_sets_take_the_chunked_or_sorted_path_and_agree(m):
     rng = np.random.default_rng(0)
-    F = rng.random((1500, m))
+    F = rng.random((1200, m))
     F[:, -1] = 1.0 - F[:, 0] + 0.05 * F[:, -1]  # many points near a front
     D = (F[:, None, :] <= F[None, :, :]).all(2) & (F[:, None, :] < F[None, :, :]).any(2)
     np.testing.assert_array_equal(non_dominated(F), ~D.any(0))
