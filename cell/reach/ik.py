@@ -87,6 +87,9 @@ class IKResult:
     restarts: int
 
 
+_DEFAULT = IKOptions()
+
+
 def solve(robot: Robot, oMtarget, q0=None, seed=None, options: IKOptions | None = None) -> IKResult:
     """The TCP at `oMtarget` ((4, 4) array or `pin.SE3`, robot base frame, m).
 
@@ -94,7 +97,7 @@ def solve(robot: Robot, oMtarget, q0=None, seed=None, options: IKOptions | None 
     library entry; the jaws and the ranking use `robot.q_home`). Restarts until success, the time
     budget or `max_restarts`. Deterministic for a given `seed` (within the time budget).
     """
-    options = IKOptions() if options is None else options
+    options = _DEFAULT if options is None else options
     return next(_search(robot, _target(oMtarget), q0, seed, options, distinct=False))
 
 
@@ -106,7 +109,7 @@ def branches(robot: Robot, oMtarget, q0=None, seed=None,
     `max_restarts` passes without a new solution. Solutions differ pairwise by more than
     `options.branch_distance` rad in some joint.
     """
-    options = IKOptions() if options is None else options
+    options = _DEFAULT if options is None else options
     return _search(robot, _target(oMtarget), q0, seed, options, distinct=True)
 
 

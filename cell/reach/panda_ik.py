@@ -45,13 +45,12 @@ class PandaKinematics:
             q7 = [float(np.clip(q_ref[6], lower[6], upper[6]))] + \
                 self.q7[np.argsort(np.abs(self.q7 - q_ref[6]))].tolist()
         rows = (baseMtcp @ self._tcpMflange)[:3].tolist()
+        lo, hi = np.asarray(lower, dtype=float).tolist(), np.asarray(upper, dtype=float).tolist()
         solutions = []
         for t7 in q7:
-            solutions.extend(self._solve(rows, t7, float(q_ref[0])))
-        if not solutions:
-            return np.empty((0, 7))
-        Q = np.array(solutions)
-        return Q[np.all((Q >= lower) & (Q <= upper), axis=1)]
+            if lo[6] <= t7 <= hi[6]:
+                solutions.extend(self._solve(rows, float(t7), float(q_ref[0]), lo, hi))
+        return np.array(solutions) if solutions else np.empty((0, 7))
 
     @functools.cached_property
     def _tcpMflange(self) -> np.ndarray:
@@ -65,9 +64,9 @@ class PandaKinematics:
         return (d1, d3, d5, d7, a4, a7, LL24, LL46, math.sqrt(LL24), math.sqrt(LL46),
                 math.atan(d5 / a4), math.atan(d3 / a4), math.atan(a4 / d5))
 
-    def _solve(self, rows, t7: float, q1_ref: float) -> list[tuple]:
-        """Up to 4 solutions (tuples of 7 angles, limits not checked) for one q7; scalar maths,
-        as a handful of 3-vectors is too small for numpy to pay off."""
+    def _solve(self, rows, t7: float, q1_ref: float, lo: list, hi: list) -> list[tuple]:
+        """Up to 4 solutions (tuples of 7 angles) within [lo, hi] for one q7, each joint checked as
+        soon as it is known; scalar maths, as a handful of 3-vectors is too small for numpy."""
         d1, d3, d5, d7, a4, a7, LL24, LL46, L24, L46, th_H46, th_342, th_46H = self._constants
         (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz) = rows
         z_ee = (r02, r12, r22)
@@ -83,6 +82,8 @@ class PandaKinematics:
         # q4 from the triangle (shoulder p2, joint-4 offset, p6).
         th_246 = math.acos(_clip((LL24 + LL46 - LL26) / (2 * L24 * L46)))
         q4 = th_246 + th_H46 + th_342 - 2 * math.pi
+        if not lo[3] <= q4 <= hi[3]:
+            return []
         th_462 = math.acos(_clip((LL26 + LL46 - LL24) / (2 * L26 * L46)))
         th_26H = th_46H + th_462
         D26 = -L26 * math.cos(th_26H)
@@ -97,7 +98,9 @@ class PandaKinematics:
         LP6 = L26 * math.sin(th_P26) / math.sin(math.pi - th_P26 - th_26H)
         solutions = []
         for q6 in (math.pi - theta6 - phi6, theta6 - phi6):
-            q6 = q6 + 2 * math.pi if q6 < -math.pi / 2 else q6 - 2 * math.pi if q6 > 1.5 * math.pi else q6
+            q6 = q6 + 2 * math.pi if q6 < lo[5] else q6 - 2 * math.pi if q6 > hi[5] else q6
+            if not lo[5] <= q6 <= hi[5]:
+                continue
             s6, c6 = math.sin(q6), math.cos(q6)
             # Joint 5's axis, the elbow point P and the elbow plane give q1, q2, q3.
             z5 = tuple(s6 * x + c6 * y for x, y in zip(x6, Y6))
@@ -116,11 +119,17 @@ class PandaKinematics:
                         for z, x, p, w, o in zip(z3, x3, p6, z5, (0.0, 0.0, d1)))
             w0, w1, w2 = _dot(x6, VH4), _dot(Y6, VH4), _dot(Z6, VH4)
             q5 = -math.atan2(-w2, c6 * w0 - s6 * w1)
+            if not lo[4] <= q5 <= hi[4]:
+                continue
             for a1, a2 in ((q1, q2), (q1 + math.pi if q1 < 0 else q1 - math.pi, -q2)):
+                if not (lo[0] <= a1 <= hi[0] and lo[1] <= a2 <= hi[1]):
+                    continue
                 c1, s1, c2, s2 = math.cos(a1), math.sin(a1), math.cos(a2), math.sin(a2)
                 # x3 in frame 2 (R2 = Rz(q1)·[[c2, −s2, 0], [0, 0, 1], [−s2, −c2, 0]]): (c2 u0 − s2 u2, ·, u1).
                 u0, u1 = c1 * x3[0] + s1 * x3[1], -s1 * x3[0] + c1 * x3[1]
-                solutions.append((a1, a2, math.atan2(u1, c2 * u0 - s2 * x3[2]), q4, q5, q6, t7))
+                q3 = math.atan2(u1, c2 * u0 - s2 * x3[2])
+                if lo[2] <= q3 <= hi[2]:
+                    solutions.append((a1, a2, q3, q4, q5, q6, t7))
         return solutions
 
 
