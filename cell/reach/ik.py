@@ -44,7 +44,8 @@ class IKOptions:
     `position_tol` (m) and `rotation_tol` (rad) define success. `time_budget` (s of this thread's
     CPU time, so that a loaded machine does not change the answer) bounds a whole `solve` (all
     restarts) and each step of `branches`; with `time_budget=None` only `max_restarts`
-    bounds it and the result depends on `seed` alone. `branch_distance` (rad) is the smallest
+    bounds it and the result depends on `seed` alone. `max_step` (rad) bounds the norm of one step.
+    `branch_distance` (rad) is the smallest
     largest-joint difference between two solutions `branches` reports as distinct.
     """
 
@@ -253,6 +254,7 @@ class _Workspace:
         model, data, fid, n = self.model, self.data, self.fid, self.n_arm
         q = q.copy()
         qa = q[:n]
+        max_step2 = options.max_step ** 2
         for iteration in range(options.max_iterations + 1):
             q[:n] = qa
             pin.forwardKinematics(model, data, q)
@@ -268,24 +270,27 @@ class _Workspace:
             Je = pin.Jlog6(tMcur) @ pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL)[:, :n]
             damping = options.damping_gain * (e @ e) + options.damping
             _, dq, _ = dposv(Je.T @ Je + damping * self.eye, Je.T @ e)
-            step = abs(dq).max()
-            if step > options.max_step:
-                dq *= options.max_step / step
+            step2 = dq @ dq
+            if step2 > max_step2:
+                dq *= options.max_step / math.sqrt(step2)
             new = qa - dq
-            hit = (new < self.lower) | (new > self.upper)
-            if hit.any() and not hit.all():
-                # Clamp the joints that would leave their box at the limit and re-solve for the others.
-                clamped = np.minimum(np.maximum(new, self.lower), self.upper)
+            clamped = np.minimum(np.maximum(new, self.lower), self.upper)
+            moved = clamped - new
+            if moved @ moved > 0.0:
+                hit = moved != 0.0
                 free = ~hit
-                Jf = Je[:, free]
-                r = e + Je[:, hit] @ (clamped[hit] - qa[hit])
-                _, dqf, _ = dposv(Jf.T @ Jf + damping * self.eye[:free.sum(), :free.sum()], Jf.T @ r)
-                step = abs(dqf).max()
-                if step > options.max_step:
-                    dqf *= options.max_step / step
-                new = clamped
-                new[free] = qa[free] - dqf
-            qa = np.minimum(np.maximum(new, self.lower), self.upper)
+                if free.any():
+                    # Clamp the joints that would leave their box at the limit, re-solve for the others.
+                    Jf = Je[:, free]
+                    r = e + Je[:, hit] @ (clamped[hit] - qa[hit])
+                    k = Jf.shape[1]
+                    _, dqf, _ = dposv(Jf.T @ Jf + damping * self.eye[:k, :k], Jf.T @ r)
+                    step2 = dqf @ dqf
+                    if step2 > max_step2:
+                        dqf *= options.max_step / math.sqrt(step2)
+                    clamped[free] = np.minimum(np.maximum(qa[free] - dqf, self.lower[free]),
+                                               self.upper[free])
+            qa = clamped
         return IKResult(False, q, position_error, rotation_error, 0, 0), iteration
 
 
