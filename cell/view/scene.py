@@ -30,7 +30,7 @@ COLOURS: dict[str, tuple[float, float, float]] = {
     "object": (0.80, 0.58, 0.32),       # wood
     "human": (0.86, 0.30, 0.62),        # hands and forearms, as checked for collision (magenta)
     "robot": (0.25, 0.47, 0.85),        # every visual mesh of the robot (blue)
-    "obstacle": (0.52, 0.54, 0.58),     # static boxes (grey)
+    "obstacle": (0.66, 0.68, 0.72),     # static boxes, a scenario's floor slab included (grey)
     "floor": (0.86, 0.86, 0.84),
     "background": (1.0, 1.0, 1.0),
     "chosen": (0.10, 0.78, 0.20),       # the chosen contact and its approach (green)
@@ -47,6 +47,9 @@ COLORMAP = "viridis"
 
 CANDIDATE_RADIUS = 0.02
 """m, radius of the ball drawn at each candidate contact."""
+
+FLOOR_DEPTH = 0.002
+"""m, depth of the drawn floor's top under z = 0."""
 
 FRAME_LENGTH, FRAME_WIDTH = 0.12, 0.008
 """m, length and thickness of the axes of a drawn frame (x red, y green, z blue)."""
@@ -96,14 +99,13 @@ class Scene:
                     _array(getattr(self, name), (self.robot.model.nq,), name)
 
     def points(self) -> np.ndarray:
-        """(m, 3) m, world: points the camera should see (object box, elbows, robot links, TCP)."""
+        """(m, 3) m, world: what the camera frames — the object's box, the person's capsules, the robot's
+        links, the candidates, the TCP. Obstacles are drawn but not framed (a floor slab would shrink
+        everything else)."""
         parts = [trimesh.bounds.corners(self.mesh.bounds), self.hands,
                  human_body_of(self).ends, self.candidate_points]
         if self.robot is not None:
             parts.append(robot_points(self.robot, self.base_pose, self.configuration()))
-        for box in self.obstacles:
-            parts.append(trimesh.transform_points(trimesh.bounds.corners(
-                np.array([-box.size, box.size]) / 2.0), box.pose))
         if self.tcp_pose is not None:
             parts.append(self.tcp_pose[None, :3, 3])
         return np.vstack(parts)
@@ -223,11 +225,12 @@ def draw_obstacles(vis, obstacles, colour=COLOURS["obstacle"]) -> None:
 
 
 def draw_floor(vis, points, colour=COLOURS["floor"]) -> None:
-    """A floor slab just under z = 0 covering the (n, 3) world `points` seen from above, at `vis/floor`."""
+    """A floor slab, its top `FLOOR_DEPTH` under z = 0 (below a scenario's own floor obstacle, without
+    flicker), 0.5 m beyond the (n, 3) world `points` seen from above, at `vis/floor`."""
     points = np.asarray(points, dtype=float).reshape(-1, 3)
     low, high = points[:, :2].min(axis=0) - 0.5, points[:, :2].max(axis=0) + 0.5
     vis["floor"].set_object(mg.Box([*(high - low), 0.01]), _material(colour))
-    vis["floor"].set_transform(tf.translation_matrix([*(low + high) / 2.0, -0.005]))
+    vis["floor"].set_transform(tf.translation_matrix([*(low + high) / 2.0, -FLOOR_DEPTH - 0.005]))
 
 
 def draw_candidates(vis, points, colours, radius: float = CANDIDATE_RADIUS) -> None:

@@ -119,3 +119,45 @@ def test_the_approach_goes_home_then_pregrasp_then_grasp():
     assert path.shape == (1 + n1 + round(APPROACH_SECONDS[1] * FPS), robot.model.nq)
     assert np.allclose(path[0], robot.q_home) and np.allclose(path[n1], q_pregrasp) and np.allclose(path[-1], q)
     assert np.abs(np.diff(path, axis=0)).max() < 0.02  # small steps: a smooth motion
+
+
+def _plan():
+    """A GraspPlan put together by hand on the built-in table scenario (no planning: fast)."""
+    import cell
+    from cell.planner.result import Candidate, GraspPlan
+
+    scenario = cell.load_scenario("table")
+    robot = cell.robot(scenario.robot)
+    q = robot.q_home
+    tcp = scenario.base_pose @ robot.tcp_pose(q)
+    statuses = ["chosen", "reachable", "ik_failed", "collision", "not_checked"]
+    candidates = tuple(
+        Candidate(point=np.array([0.6, -0.3 + 0.15 * i, 0.785]), normal=np.array([1.0, 0, 0]),
+                  axis=np.array([0, 0, 1.0]), width=0.03, objectives={"area": 0.1 * i, "com_distance": 0.2},
+                  layer=0, rank=i, status=s, q=q if s in ("chosen", "reachable") else None)
+        for i, s in enumerate(statuses))
+    return GraspPlan(q=q, q_pregrasp=q, robot=robot, base_pose=scenario.base_pose, tcp_pose=tcp,
+                     pregrasp_pose=tcp, contact=candidates[0], objectives=candidates[0].objectives,
+                     scenario=scenario, candidates=candidates)
+
+
+def test_a_plan_becomes_a_scene_with_candidates_by_status_or_by_objective():
+    from cell.view import scene_from_plan
+    from cell.view.scene import COLORMAP
+
+    from matplotlib import colormaps
+
+    plan = _plan()
+    scene = scene_from_plan(plan)
+    assert scene.robot is plan.robot and np.allclose(scene.q, plan.q) and scene.name == "table"
+    assert np.allclose(scene.candidate_colours, [COLOURS[c.status] for c in plan.candidates])
+    by_area = scene_from_plan(plan, colour_by="area").candidate_colours
+    assert np.allclose(by_area[0], colormaps[COLORMAP](0.0)[:3]) and np.allclose(by_area[-1], colormaps[COLORMAP](1.0)[:3])
+    with pytest.raises(SceneError, match="not an objective"):
+        scene_from_plan(plan, colour_by="volume")
+
+
+def test_snapshot_of_a_plan_shows_its_robot_object_and_hands(browser):
+    image = rgb(snapshot(_plan(), browser=browser))
+    for part in ("robot", "object", "human"):
+        assert colour_mask(image, part).sum() > 100, part
