@@ -4,9 +4,9 @@ Geometry after Y. He and S. Liu (2021), "Analytical inverse kinematics for Frank
 geometrical solver for 7-DOF manipulators with unconventional design" (ICCMA 2021): for a given q7 the
 flange pose fixes the wrist points p7 and p6; the triangle (p2, joint-4 offset, p6) gives q4, the
 tangent condition at joint 6 gives q6 (2 choices), the elbow plane gives q1, q2 (2 choices each) and
-q3, and the remaining offset gives q5 — up to 4 solutions per q7. Written here in scalar maths, in the
-flange frame `panda_link8` of the Franka DH convention: d1, d3, d5,
-d7 (flange) along z, a4 (= −a5) and a7 offsets. A constant `flangeMtcp`, read from the model at load
+q3, and the remaining offset gives q5 — up to 4 solutions per q7, each joint checked against its limits
+as soon as it is known. Written here in scalar maths, in the flange frame `panda_link8` of the Franka
+DH convention: d1, d3, d5, d7 (flange) along z, a4 (= −a5) and a7 offsets. A constant `flangeMtcp`, read from the model at load
 time, maps the TCP target to the flange; the result is checked against Pinocchio there.
 """
 
@@ -125,7 +125,8 @@ class PandaKinematics:
                 if not (lo[0] <= a1 <= hi[0] and lo[1] <= a2 <= hi[1]):
                     continue
                 c1, s1, c2, s2 = math.cos(a1), math.sin(a1), math.cos(a2), math.sin(a2)
-                # x3 in frame 2 (R2 = Rz(q1)·[[c2, −s2, 0], [0, 0, 1], [−s2, −c2, 0]]): (c2 u0 − s2 u2, ·, u1).
+                # x3 in frame 2, R2 = Rz(q1)·[[c2, −s2, 0], [0, 0, 1], [−s2, −c2, 0]]:
+                # R2ᵀ x3 = (c2 u0 − s2 u2, ·, u1) with u = Rz(q1)ᵀ x3.
                 u0, u1 = c1 * x3[0] + s1 * x3[1], -s1 * x3[0] + c1 * x3[1]
                 q3 = math.atan2(u1, c2 * u0 - s2 * x3[2])
                 if lo[2] <= q3 <= hi[2]:

@@ -6,8 +6,8 @@ them to the robot's model: baseMtcp(q) = baseMdh0 · dh0Mdh6(q) · dh6Mtcp.
 The solution follows K. Hawkins (2013), "Analytic inverse kinematics for the Universal Robots UR-5/
 UR-10 arms": shoulder θ1 (2 choices) from the wrist centre, wrist θ5 (2) from θ1, θ6 from the
 orientation, then the planar elbow θ3 (2), shoulder lift θ2 and wrist θ4 (the planar chain lies in the
-x–y plane of DH frame 1). Angles are wrapped into
-the joint limits; branches outside them are dropped. Vectorised over the branches with numpy.
+x–y plane of DH frame 1). Angles are wrapped into the joint limits; branches outside them are dropped.
+`forward` (numpy, batched) serves the load-time check.
 """
 
 from __future__ import annotations

@@ -11,14 +11,14 @@ from cell.reach import robot
 from cell.reach.collision import Box, CollisionChecker
 from cell.reach.human import human_body
 
-FLOOR = Box("floor", (4.0, 4.0, 0.1), np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, -0.05], [0, 0, 0, 1.0]]))
-FAR_HANDS = np.array([[2.0, 0.3, 0.8], [2.0, -0.3, 0.8]])
-
-
 def translation(p):
     M = np.eye(4)
     M[:3, 3] = p
     return M
+
+
+FLOOR = Box("floor", (4.0, 4.0, 0.1), translation([0.0, 0.0, -0.05]))
+FAR_HANDS = np.array([[2.0, 0.3, 0.8], [2.0, -0.3, 0.8]])
 
 
 def tcp(r, q):
