@@ -11,11 +11,13 @@ snapshots: the first image of a Panda takes ≈ 15 s with software WebGL, later 
 
 from __future__ import annotations
 
+import ctypes
 import io
 import os
 import re
 import selectors
 import shutil
+import signal
 import socket
 import subprocess
 import sys
@@ -173,10 +175,8 @@ class Browser:
         for _ in range(SERVER_PORT_TRIES):
             free = port is not None and port not in tried and _is_free(port)
             tried.append(port if free else _free_port())
-            proc = subprocess.Popen([sys.executable, "-u", "-m", "meshcat.servers.zmqserver",
-                                     "--zmq-url", f"tcp://127.0.0.1:{tried[-1]}"],
-                                    stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                    stdin=subprocess.DEVNULL, start_new_session=True)
+            proc = _spawn([sys.executable, "-u", "-m", "meshcat.servers.zmqserver", "--zmq-url",
+                           f"tcp://127.0.0.1:{tried[-1]}"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
             self._procs["server"] = proc
             urls, output = _server_urls(proc, SERVER_START_TIMEOUT)
             if urls is not None:
@@ -190,10 +190,9 @@ class Browser:
 
     def _start_browser(self, margin):
         width, height = self.size[0] + margin[0], self.size[1] + margin[1]
-        proc = subprocess.Popen([self.executable, *CHROMIUM_FLAGS, f"--user-data-dir={self._profile}",
-                                 f"--window-size={width},{height}", f"--app={self.vis.url()}"],
-                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                                stdin=subprocess.DEVNULL, start_new_session=True)
+        proc = _spawn([self.executable, *CHROMIUM_FLAGS, f"--user-data-dir={self._profile}",
+                       f"--window-size={width},{height}", f"--app={self.vis.url()}"],
+                      stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
         self._procs["browser"] = proc
         self._drain("browser", proc)
         started = time.monotonic()
@@ -262,6 +261,24 @@ class Browser:
         return f"Browser({self.size[0]}x{self.size[1]}, {state})"
 
 
+def _die_with_parent():
+    """Runs in the child before exec: Linux sends it SIGKILL when the Python that started it dies,
+    even by SIGKILL (no finaliser runs then), so no server or browser outlives its owner."""
+    _PRCTL(_PR_SET_PDEATHSIG, signal.SIGKILL)
+
+
+try:  # resolved before any fork: the child only makes the call
+    _PRCTL, _PR_SET_PDEATHSIG = ctypes.CDLL(None, use_errno=True).prctl, 1
+except (OSError, AttributeError):  # not Linux: the finaliser and atexit still clean up
+    _PRCTL = None
+
+
+def _spawn(args: list[str], **kwargs) -> subprocess.Popen:
+    """Start a process in its own session (Ctrl-C goes to us, who clean up), tied to our life."""
+    return subprocess.Popen(args, stdin=subprocess.DEVNULL, start_new_session=True,
+                            preexec_fn=_die_with_parent if _PRCTL is not None else None, **kwargs)
+
+
 def _check_size(size) -> tuple[int, int]:
     try:
         width, height = (int(v) for v in size)
@@ -311,7 +328,7 @@ def _kill(proc: subprocess.Popen):
     """Kill a process we started, with its children (its own session), and reap it."""
     if proc.poll() is None:
         try:
-            os.killpg(proc.pid, 9)
+            os.killpg(proc.pid, signal.SIGKILL)
         except (ProcessLookupError, PermissionError):
             proc.kill()
     try:

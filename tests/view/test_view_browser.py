@@ -3,6 +3,8 @@
 import os
 import socket
 import stat
+import subprocess
+import sys
 import time
 
 import pytest
@@ -71,3 +73,27 @@ def test_a_taken_port_is_replaced_by_a_free_one_and_close_cleans_up():
 def test_a_bad_size_is_refused_before_anything_starts(size):
     with pytest.raises(SceneError, match="size"):
         Browser(size)
+
+
+def test_an_interrupt_inside_the_block_still_stops_everything():
+    with pytest.raises(KeyboardInterrupt):
+        with Browser(SIZE) as browser:
+            pids = browser.pids
+            raise KeyboardInterrupt
+    assert not any(_alive(pid) for pid in pids.values())
+
+
+def test_server_and_browser_die_with_a_killed_owner(tmp_path):
+    owner = subprocess.Popen([sys.executable, "-c", (
+        "import sys, time\nfrom cell.view import Browser\nb = Browser((200, 150))\n"
+        "print(*b.pids.values(), flush=True)\ntime.sleep(120)\n")], stdout=subprocess.PIPE, text=True)
+    try:
+        pids = [int(p) for p in owner.stdout.readline().split()]
+        assert len(pids) == 2 and all(_alive(p) for p in pids)
+    finally:
+        owner.kill()  # SIGKILL: no finaliser, no atexit in the owner
+        owner.wait()
+    deadline = time.monotonic() + 10
+    while any(_alive(p) for p in pids) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not any(_alive(p) for p in pids)
