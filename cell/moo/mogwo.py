@@ -64,11 +64,10 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     for t in range(1, n_iter):
         a = options.a_start - (options.a_start - options.a_end) * (t - 1) / T
         lead = _three_leaders(archive, n, options.pressure, rng)
-        r = rng.random((2, 3, n, d))
+        r = rng.random((2, 3, n, d), dtype=np.float32)  # coefficients only: single precision is plenty
         A = (2.0 * a) * r[0] - a
         Xl = archive.X[lead]  # (3, n, d)
-        D = 2.0 * r[1]  # C
-        D *= Xl
+        D = Xl * (2.0 * r[1])  # C·X_leader, in double precision
         D -= X
         np.abs(D, out=D)
         D *= A
@@ -84,7 +83,7 @@ def _three_leaders(archive: GridArchive, n: int, pressure: float, rng) -> np.nda
     """(3, n) archive indices: α, β, δ for each wolf, different from each other when possible."""
     lead = archive.leaders(3 * n, pressure).reshape(3, n)
     if len(archive) >= 3:
-        for _ in range(5):  # redraw clashes (the paper removes a chosen leader before the next draw)
+        for _ in range(3):  # redraw clashes (the paper removes a chosen leader before the next draw)
             clash = (lead[1] == lead[0]) | (lead[2] == lead[0]) | (lead[2] == lead[1])
             if not clash.any():
                 break

@@ -20,7 +20,7 @@ CASES = [
     ("mopso", {}, {"ZDT1": 1.2, "FON": 0.16, "SCH": 0.8}),  # 0.87, 0.082, 0.21
     ("mopso", SMPSO, {"ZDT1": 1.1e-2, "FON": 6e-3, "SCH": 2.6e-2}),  # 5.6e-3, 4.0e-3, 1.7e-2
     ("nsga2", {}, {"ZDT1": 2.6e-2, "FON": 8e-3, "SCH": 3.4e-2}),  # 1.4e-2, 5.2e-3, 2.1e-2
-    ("mogwo", {}, {"ZDT1": 6e-2, "FON": 1.2e-2, "SCH": 6e-2}),  # 3.3e-2, 7.5e-3, 3.6e-2
+    ("mogwo", {}, {"ZDT1": 6e-2, "FON": 1.2e-2, "SCH": 6e-2}),  # 3.0e-2, 7.3e-3, 3.5e-2
 ]
 PROBLEMS = {"ZDT1": ZDT1, "FON": FON, "SCH": SCH}
 
