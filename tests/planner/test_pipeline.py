@@ -1,0 +1,147 @@
+"""`cell.plan` on every built-in scenario × robot: the returned q is real, within limits, puts the TCP
+on the contact, and an independent coal check (not the planner's checker) finds it collision-free."""
+
+from pathlib import Path
+
+import coal
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import cell
+from cell.errors import ScenarioError, Unreachable, UnknownName
+from cell.planner import load_scenario
+from cell.reach.human import human_body
+
+import planrecord
+
+HERE = Path(__file__).parent
+CASES = planrecord.feasible_cases()
+
+
+@pytest.mark.parametrize("scenario, robot", CASES)
+def test_fk_of_q_puts_the_tcp_on_the_chosen_contact_within_limits(planned, scenario, robot):
+    plan = planned(scenario, robot)
+    rob = plan.robot
+    assert plan.q.shape == (rob.model.nq,)
+    assert np.all(plan.q >= rob.lower - 1e-12) and np.all(plan.q <= rob.upper + 1e-12)
+    for q, oMtarget in ((plan.q, plan.tcp_pose), (plan.q_pregrasp, plan.pregrasp_pose)):
+        oMtcp = plan.base_pose @ rob.tcp_pose(q)
+        assert np.linalg.norm(oMtcp[:3, 3] - oMtarget[:3, 3]) < 1e-4
+        assert np.linalg.norm(pin.log3(oMtcp[:3, :3].T @ oMtarget[:3, :3])) < 1e-3
+    np.testing.assert_allclose(plan.tcp_pose[:3, 3], plan.contact.point, atol=1e-9)
+    closing = plan.tcp_pose[:3, :3] @ rob.closing_axis
+    assert abs(closing @ plan.contact.axis) > 1 - 1e-9  # jaws close along the antipodal axis
+    back = plan.tcp_pose[:3, 3] - plan.pregrasp_pose[:3, 3]
+    np.testing.assert_allclose(np.linalg.norm(back), plan.scenario.reach.pregrasp, atol=1e-9)
+
+
+def _mesh(mesh):
+    bvh = coal.BVHModelOBBRSS()
+    bvh.beginModel(len(mesh.faces), len(mesh.vertices))
+    for a, b, c in np.asarray(mesh.triangles, dtype=float):
+        bvh.addTriangle(a, b, c)
+    bvh.endModel()
+    return bvh
+
+
+def _capsule(a, b, radius):
+    """coal capsule along z, rotated onto a → b and centred between them: (geometry, oMg)."""
+    R = pin.Quaternion.FromTwoVectors(np.array([0.0, 0.0, 1.0]), b - a).matrix()
+    oMg = np.eye(4)
+    oMg[:3, :3], oMg[:3, 3] = R, (a + b) / 2
+    return coal.Capsule(radius, float(np.linalg.norm(b - a))), oMg
+
+
+def _independent_clearances(plan, q):
+    """Smallest coal distance (m) from each robot geometry at q to object, person and obstacles."""
+    rob, sc = plan.robot, plan.scenario
+    others = [("object", _mesh(sc.object.mesh), np.eye(4))]
+    hands = cell.contact.check_hands(sc.object, sc.hands, toward_person=sc.toward_person)
+    body = human_body(hands.points, hands.toward_person)
+    for a, b, r in zip(body.starts, body.ends, body.radii):
+        others.append(("human", *_capsule(a, b, r)))
+    others += [("obstacle", coal.Box(*o.size), o.pose) for o in sc.obstacles]
+    data, gdata = rob.model.createData(), pin.GeometryData(rob.collision_model)
+    pin.updateGeometryPlacements(rob.model, data, rob.collision_model, gdata, q)
+    out = []
+    for k, g in enumerate(rob.collision_model.geometryObjects):
+        oMg = plan.base_pose @ gdata.oMg[k].homogeneous
+        for kind, geometry, oMother in others:
+            if kind == "obstacle" and g.parentJoint == 0:
+                continue  # the base stands on its stand
+            result = coal.DistanceResult()
+            coal.distance(g.geometry, coal.Transform3s(oMg[:3, :3], oMg[:3, 3]), geometry,
+                          coal.Transform3s(oMother[:3, :3], oMother[:3, 3]), coal.DistanceRequest(), result)
+            out.append((g.name, kind, k in rob.finger_geometries, result.min_distance))
+    return out
+
+
+@pytest.mark.parametrize("scenario, robot", CASES)
+def test_independent_coal_check_finds_the_grasp_and_pregrasp_collision_free(planned, scenario, robot):
+    plan = planned(scenario, robot)
+    margin = plan.scenario.reach.margin
+    for q in (plan.q, plan.q_pregrasp):
+        for name, kind, finger, distance in _independent_clearances(plan, q):
+            needed = 0.0 if (finger and kind == "object") else margin
+            assert distance >= needed - 1e-6, f"{name} is {distance:.4f} m from the {kind} (needs {needed})"
+    # the links are not inside the object either (a BVH mesh is a surface)
+    data = plan.robot.model.createData()
+    pin.forwardKinematics(plan.robot.model, data, plan.q)
+    origins = np.array([(plan.base_pose @ M.homogeneous)[:3, 3] for M in data.oMi[1:]])
+    assert not plan.scenario.object.mesh.contains(origins).any()
+
+
+@pytest.mark.parametrize("scenario, robot", CASES)
+def test_chosen_is_the_best_ranked_feasible_candidate(planned, scenario, robot):
+    plan = planned(scenario, robot)
+    statuses = [c.status for c in plan.candidates]
+    assert statuses.count("chosen") == 1
+    k = statuses.index("chosen")
+    assert plan.candidates[k] is plan.contact or plan.candidates[k] == plan.contact
+    assert all(s in ("ik_failed", "collision") for s in statuses[:k])  # everything ranked before failed
+    assert all(c.layer <= plan.contact.layer for c in plan.candidates)
+    assert all(c.collision is not None for c in plan.candidates if c.status == "collision")
+    for c in plan.candidates:
+        if c.status == "reachable":
+            assert c.q is not None and np.linalg.norm(
+                (plan.base_pose @ plan.robot.tcp_pose(c.q))[:3, 3] - c.point) < 1e-4
+
+
+def test_plan_is_reproducible_by_seed():
+    a = cell.plan("table", seed=3)
+    b = cell.plan("table", seed=3)
+    np.testing.assert_array_equal(a.q, b.q)
+    np.testing.assert_array_equal(a.contact.point, b.contact.point)
+
+
+def test_object_out_of_reach_raises_unreachable_listing_each_candidate():
+    with pytest.raises(Unreachable) as err:
+        cell.plan(HERE / "scenarios" / "out_of_reach.toml")
+    assert err.value.reasons and all("no IK solution" in r for r in err.value.reasons.values())
+    assert "move the robot base closer" in str(err.value)
+
+
+def test_unknown_robot_lists_the_known_ones():
+    with pytest.raises(UnknownName, match="panda.*ur5"):
+        cell.plan("table", robot="kuka")
+
+
+def test_robot_base_inside_the_object_is_refused():
+    import dataclasses
+
+    s = load_scenario("table")
+    base = s.base_pose.copy()
+    base[:3, 3] = [0.0, 0.0, 0.78]  # in the table top
+    with pytest.raises(ScenarioError, match="inside the object"):
+        cell.plan(dataclasses.replace(s, base_pose=base))
+
+
+def test_hands_off_the_object_are_refused_with_the_distance():
+    import dataclasses
+
+    s = load_scenario("table")
+    hands = s.hands.copy()
+    hands[0, 2] += 0.3
+    with pytest.raises(cell.errors.HandsError, match="m from"):
+        cell.plan(dataclasses.replace(s, hands=hands))

@@ -1,0 +1,31 @@
+"""Reachability regression: every scenario × robot gives its recorded outcome (which candidates are
+feasible, which is chosen, its q). Refresh: see `planrecord.py`."""
+
+import json
+
+import pytest
+
+import planrecord
+
+Q_TOL = 1e-3  # rad
+
+
+@pytest.mark.parametrize("scenario, robot", planrecord.cases())
+def test_plan_matches_its_recorded_outcome(planned, scenario, robot):
+    actual = planrecord.record(planned, scenario, robot)
+    if planrecord.UPDATE:
+        planrecord.EXPECTED.mkdir(exist_ok=True)
+        planrecord.path(scenario, robot).write_text(json.dumps(actual, indent=1) + "\n")
+    expected = planrecord.load(scenario, robot)
+    assert expected is not None, (f"no recorded outcome for {scenario}/{robot}: run "
+                                  "CELL_UPDATE_EXPECTED=1 python -m pytest tests/planner/test_regression.py")
+    diff = planrecord.differences(expected, actual, Q_TOL)
+    assert not diff, f"{scenario}/{robot} changed:\n  " + "\n  ".join(diff)
+
+
+def test_records_include_a_must_fail_case_and_a_second_choice():
+    records = [planrecord.load(*c) for c in planrecord.cases()]
+    chosen = [r for r in records if r and r["outcome"] == "chosen"]
+    assert any(r["outcome"] == "unreachable" for r in records if r)
+    # somewhere the first-ranked candidate is infeasible and a later one is chosen
+    assert any((r["chosen"]["layer"], r["chosen"]["rank"]) != (0, 0) for r in chosen)
