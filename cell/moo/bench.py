@@ -142,7 +142,7 @@ def run(args) -> int:
     print(_report(args, problems, columns, summary, wall))
     if args.json:
         doc = {
-            "command": " ".join(["cell", "bench", *sys.argv[2:]]) if len(sys.argv) > 1 else "cell bench",
+            "argv": sys.argv[1:],
             "config": {
                 "runs": args.runs, "pop_size": args.pop_size, "n_iter": args.n_iter, "seed": args.seed,
                 "problems": list(problems), "algorithms": algorithms, "peer": args.peer,
