@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -29,24 +30,49 @@ class Plan:
 
     @staticmethod
     def run(args: argparse.Namespace) -> int:
-        from cell.planner.plan import plan
-        from cell.planner.result import plan_to_dict
+        return run_plan(args.scenario, robot=args.robot, algorithm=args.algorithm, seed=args.seed,
+                        json_path=args.json, snapshot_path=args.snapshot, open_viewer=args.open)
 
-        result = plan(args.scenario, robot=args.robot, algorithm=args.algorithm, seed=args.seed)
-        print(summary(result))
-        if args.json:
-            args.json.parent.mkdir(parents=True, exist_ok=True)
-            args.json.write_text(json.dumps(plan_to_dict(result), indent=2))
-            print(f"plan written to {args.json}")
-        if args.snapshot:
-            write_snapshot(result, args.snapshot)
-        if args.open:
-            from cell.view import show
 
-            with show(result) as viewer:
-                print(f"meshcat: {viewer.url()}  (Ctrl-C to stop)")
-                viewer.wait()
-        return 0
+def run_plan(scenario, *, robot=None, algorithm=None, seed=None, json_path: Path | None = None,
+             snapshot_path: Path | None = None, open_viewer: bool = False) -> int:
+    """Plan `scenario`, print the summary, write the JSON plan and the PNG snapshot if asked, and with
+    `open_viewer` keep meshcat open until Ctrl-C. The `cell plan` command and the demos run this."""
+    from cell.planner.plan import plan
+    from cell.planner.result import plan_to_dict
+
+    result = plan(scenario, robot=robot, algorithm=algorithm, seed=seed)
+    print(summary(result))
+    if json_path:
+        json_path = Path(json_path)
+        json_path.parent.mkdir(parents=True, exist_ok=True)
+        json_path.write_text(json.dumps(plan_to_dict(result), indent=2))
+        print(f"plan written to {json_path}")
+    if snapshot_path:
+        snapshot_path = Path(snapshot_path)
+        snapshot_path.parent.mkdir(parents=True, exist_ok=True)
+        write_snapshot(result, snapshot_path)
+    if open_viewer:
+        keep_open(result)
+    return 0
+
+
+def keep_open(result) -> None:
+    """Show the plan in meshcat, print its URL and wait for Ctrl-C; the server is stopped on exit."""
+    from cell.view import show
+
+    vis = show(result)
+    print(f"meshcat: {vis.url()}  (Ctrl-C to stop)")
+    try:
+        while True:
+            time.sleep(1.0)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        server = getattr(vis.window, "server_proc", None)
+        if server is not None:
+            server.kill()
+            server.wait()
 
 
 class Scenarios:
@@ -71,12 +97,13 @@ def write_snapshot(result, path: Path) -> bool:
     from cell.errors import ViewerError
     from cell.view import snapshot
 
+    start = time.perf_counter()
     try:
         snapshot(result, path)
     except ViewerError as exc:
         print(f"snapshot not written: {exc}", file=sys.stderr)
         return False
-    print(f"snapshot written to {path}")
+    print(f"snapshot written to {path} ({time.perf_counter() - start:.1f} s)")
     return True
 
 

@@ -1,0 +1,11 @@
+"""Demo: 2.4 m plank held at one end; Panda at the other end.
+
+    python demos/plank.py [--robot panda|ur5] [--out DIR] [--open]
+
+The scenario is `scenarios/plank.toml`; see `demos/_demo.py` for what is printed and written.
+"""
+
+from _demo import demo
+
+if __name__ == "__main__":
+    raise SystemExit(demo("plank", __doc__))

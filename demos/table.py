@@ -1,0 +1,11 @@
+"""Demo: dining table lifted at one end; Panda on a stand at the far end.
+
+    python demos/table.py [--robot panda|ur5] [--out DIR] [--open]
+
+The scenario is `scenarios/table.toml`; see `demos/_demo.py` for what is printed and written.
+"""
+
+from _demo import demo
+
+if __name__ == "__main__":
+    raise SystemExit(demo("table", __doc__))

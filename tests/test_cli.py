@@ -1,0 +1,53 @@
+"""The `cell` command line: output a person can read, JSON for programs, exit codes that mean something."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+import cell
+from cell.cli import main
+
+OUT_OF_REACH = Path(__file__).parent / "planner" / "scenarios" / "out_of_reach.toml"
+
+
+def test_scenarios_lists_every_builtin_with_its_robot(capsys):
+    assert main(["scenarios"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split()[0] for line in lines] == cell.scenario_names()
+    assert all(line.split()[1] in ("panda", "ur5") for line in lines)
+
+
+def test_plan_prints_the_grasp_and_q_and_writes_json_that_matches(tmp_path, capsys):
+    out = tmp_path / "plan.json"
+    assert main(["plan", "table", "--robot", "ur5", "--json", str(out)]) == 0
+    text = capsys.readouterr().out
+    q_line = next(line for line in text.splitlines() if line.startswith("q "))
+    q_printed = [float(x) for x in q_line.split("[")[1].split("]")[0].split(",")]
+    data = json.loads(out.read_text())
+    assert data["robot"] == "ur5" and data["scenario"] == "table"
+    np.testing.assert_allclose(q_printed, data["q"], atol=1e-4)
+    assert len(data["q"]) == cell.robot("ur5").model.nq
+    np.testing.assert_allclose(np.array(data["tcp_pose"])[:3, 3], data["contact"]["point"], atol=1e-9)
+    assert sum(c["status"] == "chosen" for c in data["candidates"]) == 1
+
+
+def test_unknown_scenario_exits_2_and_lists_the_known_ones(capsys):
+    assert main(["plan", "tabel"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown scenario 'tabel'" in err and "table" in err and "chair" in err
+
+
+def test_unreachable_scenario_exits_1_and_says_why(capsys):
+    assert main(["plan", str(OUT_OF_REACH)]) == 1
+    err = capsys.readouterr().err
+    assert "Unreachable" in err and "no IK solution" in err
+
+
+def test_python_dash_m_cell_is_the_same_command_line():
+    run = subprocess.run([sys.executable, "-m", "cell", "scenarios"], capture_output=True, text=True,
+                         timeout=120)
+    assert run.returncode == 0
+    assert run.stdout.split()[0] == cell.scenario_names()[0]
