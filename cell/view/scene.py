@@ -340,6 +340,6 @@ def _array(value, shape, name: str) -> np.ndarray:
     a = np.asarray(value, dtype=float)
     ok = a.ndim == len(shape) and all(s in (-1, n) for s, n in zip(shape, a.shape))
     if not ok or not np.all(np.isfinite(a)):
-        wanted = "(" + ", ".join("n" if s == -1 else str(s) for s in shape) + ")"
+        wanted = "(" + ", ".join("n" if s == -1 else str(s) for s in shape) + ("," if len(shape) == 1 else "") + ")"
         raise SceneError(f"{name} must be a finite {wanted} array, got shape {a.shape}")
     return a
