@@ -77,7 +77,8 @@ class IKResult:
     """An IK outcome: `q` (nq,) within the joint limits (the best one found if `success` is False).
 
     `position_error` m and `rotation_error` rad between the TCP at `q` and the target;
-    `iterations` counts all iterations over `restarts` + 1 attempts.
+    `iterations` counts all iterations of all attempts; `restarts` the numerical restarts among
+    them (library or random starts; the closed-form starts and the first one are not counted).
     """
 
     success: bool
@@ -124,7 +125,11 @@ def _search(robot, target, q0, seed, options, distinct):
     else:
         starts = _starts(robot, work, target, q0, seed, options)
     start = time.thread_time()
-    for q in starts:
+    for q, is_restart in starts:
+        if is_restart:
+            if restarts >= options.max_restarts:
+                break
+            restarts += 1
         result, iterations = work.attempt(target_inv, q, options)
         total_iterations += iterations
         if result.success and not any(abs(result.q - f).max() < options.branch_distance
@@ -137,10 +142,8 @@ def _search(robot, target, q0, seed, options, distinct):
             start, total_iterations = time.thread_time(), 0
         elif best is None or _cost(result) < _cost(best):
             best = result
-        if restarts >= options.max_restarts or (
-                options.time_budget is not None and time.thread_time() - start > options.time_budget):
+        if options.time_budget is not None and time.thread_time() - start > options.time_budget:
             break
-        restarts += 1
     if not distinct:
         if best is None:  # out of reach or no closed-form solution: report the reference q
             best, _ = work.attempt(target_inv, work.q_home if q0 is None else _start(robot, q0),
@@ -150,14 +153,15 @@ def _search(robot, target, q0, seed, options, distinct):
 
 
 def _starts(robot, work, target, q0, seed, options):
-    """Starting configurations, best first.
+    """Starting configurations, best first, each with whether it counts as a restart.
 
     With a complete closed form (UR): its solutions within the limits, nearest q0 (or home) first,
     and nothing else (none means out of reach). Otherwise q_ref = q0, or the seed library's entry
     nearest the target; with a Panda closed form, first its exact solutions at q_ref's q7, then
     q_ref, then the closed form over the q7 grid; then the other near library entries; then
     uniform random draws from the generator made from `seed`. Each closed-form set is ranked by
-    its largest joint difference to q_ref.
+    its largest joint difference to q_ref. Only the library and random starts count against
+    `max_restarts`: closed-form starts are exact and cost one FK check each.
     """
     n = work.n_arm
     closed = robot.closed_form
@@ -167,7 +171,7 @@ def _starts(robot, work, target, q0, seed, options):
         for qa in Q[np.argsort(np.abs(Q - q_ref[:n]).max(axis=1))]:
             q = q_ref.copy()
             q[:n] = qa
-            yield q
+            yield q, False
 
     if closed is not None and closed.complete:
         yield from closed_form_starts(work.q_home if q0 is None else _start(robot, q0))
@@ -181,11 +185,11 @@ def _starts(robot, work, target, q0, seed, options):
     if closed is not None:
         # Panda: first the exact solutions that keep q_ref's q7, then q_ref itself, then the q7 grid.
         yield from closed_form_starts(q_ref, q7=[q_ref[6]])
-        yield q_ref
+        yield q_ref, False
         for q7 in closed.q7[np.argsort(np.abs(closed.q7 - q_ref[6]))]:
             yield from closed_form_starts(q_ref, q7=[q7])
     else:
-        yield q_ref
+        yield q_ref, False
     rng, order = None, work.nearest(d)[0 if q0 is not None else 1:]
     for restart in range(1, options.max_restarts + 1):
         q = q_ref.copy()
@@ -194,7 +198,7 @@ def _starts(robot, work, target, q0, seed, options):
         else:
             rng = np.random.default_rng(seed) if rng is None else rng
             q[:n] = rng.uniform(work.lower, work.upper)
-        yield q
+        yield q, True
 
 
 class _Workspace:

@@ -135,6 +135,31 @@ def test_reported_self_collision_is_a_real_contact():
         assert result.isCollision()
 
 
+@pytest.mark.parametrize("name", ["panda", "ur5"])
+def test_broad_phase_answers_agree_with_testing_every_pair(name):
+    r = robot(name)
+    crate = trimesh.creation.box((0.4, 0.3, 0.25))
+    crate.apply_translation([0.55, 0.0, 0.85])
+    hands = np.array([[0.75, 0.15, 0.9], [0.75, -0.15, 0.9]])
+    checker = CollisionChecker(r, object_mesh=crate, human=human_body(hands, [1, 0, 0]), obstacles=[
+        FLOOR, Box("table", (0.8, 1.2, 0.05), translation([0.7, 0.0, 0.7]))])
+    gm = checker.geometry_model
+    gdata = pin.GeometryData(gm)
+    for request, own in zip(gdata.collisionRequests, checker.geometry_data.collisionRequests):
+        request.security_margin = own.security_margin
+    data, rng, free = r.model.createData(), np.random.default_rng(4), 0
+    for _ in range(150):
+        q = np.array(r.q_home)
+        q[r.arm_q] = rng.uniform(r.lower[r.arm_q], r.upper[r.arm_q])
+        every_pair = pin.computeCollisions(r.model, data, gm, gdata, q, False)
+        found = checker.check(q)
+        assert bool(found) >= every_pair   # free only when no pair collides (containment may add)
+        if not every_pair:
+            free += 1
+            assert all(c.other.endswith("(inside)") for c in found)
+    assert 10 < free < 140
+
+
 def test_bad_input_raises_input_error():
     r = robot("panda")
     with pytest.raises(InputError, match="margin"):
