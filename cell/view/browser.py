@@ -156,7 +156,7 @@ class Browser:
     # --- lifecycle -------------------------------------------------------------------------------
     def _start(self, port):
         margin = _window_margin.get(self.executable, APP_WINDOW_MARGIN)
-        for attempt in range(2):  # the app window's frame may take some pixels: measure, restart once
+        for _ in range(2):  # the app window's frame may take some pixels: measure, restart once
             self.vis = meshcat.Visualizer(window=_Window(*self._start_server(port), self.timeout,
                                                          self._check_alive))
             self._start_browser(margin)
@@ -211,8 +211,11 @@ class Browser:
         stream = proc.stderr if proc.stderr is not None else proc.stdout
 
         def pump():
-            for line in iter(stream.readline, b""):
-                log.append(line.decode(errors="replace"))
+            try:
+                for line in iter(stream.readline, b""):
+                    log.append(line.decode(errors="replace"))
+            except (ValueError, OSError):  # the pipe was closed when the process was stopped
+                pass
         threading.Thread(target=pump, daemon=True).start()
 
     def _check_alive(self, what: str):
