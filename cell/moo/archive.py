@@ -32,7 +32,7 @@ class GridArchive:
         return 0 if self.F is None else len(self.F)
 
     def update(self, X: np.ndarray, F: np.ndarray) -> None:
-        """Add candidates, keep the non-dominated ones (one copy of identical F), truncate by grid."""
+        """Add candidates, keep the non-dominated ones (one copy of identical F), truncate to capacity."""
         if self.F is not None:
             X = np.concatenate([self.X, X])
             F = np.concatenate([self.F, F])
@@ -110,6 +110,7 @@ class GridArchive:
         np.minimum(pick, len(counts) - 1, out=pick)
         within = (u[1] * counts[pick]).astype(np.int64)
         return self._order[self._first[pick] + within]
+
 
 def _crowding_truncate(F: np.ndarray, excess: int, sorted_2d: bool = False) -> np.ndarray:
     """Indices kept after removing `excess` points of least crowding distance (SMPSO's archive).
