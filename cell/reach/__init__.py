@@ -17,15 +17,20 @@ Selection is a short loop (targets go into the base frame: baseMtcp = oMbase‚Åª¬
                                obstacles=boxes)                    # once per scene
     frames = grasp_frames(c.points, c.axes, c.approaches, closing_axis=r.closing_axis,
                           approach_axis=r.approach_axis)
-    fast = ik.IKOptions(time_budget=1e-3)                          # per pose, CPU s
+    fast = ik.IKOptions(time_budget=None, max_restarts=2)          # deterministic, fails fast
     for i in ranked:                                               # best candidate first
         for k in range(frames.oMtcp.shape[1]):                     # straight-on first
             for grasp in ik.branches(r, baseMo @ frames.oMtcp[i, k], seed=seed, options=fast):
+                # q0=None: start at the seed library's nearest entry (faster than home)
                 if checker.check(grasp.q, width=c.widths[i], first=True):
                     continue                                       # record the pair, try the next branch
                 pre = ik.solve(r, baseMo @ frames.oMpregrasp[i, k], q0=grasp.q, options=fast)
                 if pre.success and not checker.check(pre.q, width=c.widths[i], first=True):
                     return r.with_opening(grasp.q, min(c.widths[i] + JAW_GAP, r.max_opening))
+
+Closed-form starts (all UR branches; Panda exact solutions over q7) never count against
+`max_restarts`, so `max_restarts=0` still finds almost every reachable pose (the benchmark's
+default is 100 within a 5 ms CPU budget). Stop at the first reachable candidate to stay fast.
 """
 
 from cell.reach import ik
