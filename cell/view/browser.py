@@ -42,7 +42,7 @@ CHROMIUM_NAMES = ("chromium", "chromium-browser", "google-chrome", "google-chrom
 CHROMIUM_FLAGS = ("--headless=new", "--no-sandbox", "--use-angle=swiftshader",
                   "--enable-unsafe-swiftshader", "--disable-background-networking",
                   "--disable-component-update", "--no-first-run", "--force-device-scale-factor=1",
-                  "--hide-scrollbars", "--mute-audio")
+                  "--hide-scrollbars", "--mute-audio", "--disable-breakpad", "--disable-crash-reporter")
 """Headless Chromium with software WebGL (SwiftShader): no GPU, no display, no network chatter."""
 
 INSTALL_HINT = "install it with `apt-get install chromium` (Debian/Ubuntu) or set $CELL_CHROMIUM to a Chromium binary"
@@ -192,7 +192,8 @@ class Browser:
         width, height = self.size[0] + margin[0], self.size[1] + margin[1]
         proc = _spawn([self.executable, *CHROMIUM_FLAGS, f"--user-data-dir={self._profile}",
                        f"--window-size={width},{height}", f"--app={self.vis.url()}"],
-                      stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+                      stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                      env=dict(os.environ, XDG_CONFIG_HOME=self._profile, XDG_CACHE_HOME=self._profile))
         self._procs["browser"] = proc
         self._drain("browser", proc)
         started = time.monotonic()
@@ -276,7 +277,7 @@ except (OSError, AttributeError):  # not Linux: the finaliser and atexit still c
     _PRCTL = None
 
 
-def _spawn(args: list[str], **kwargs) -> subprocess.Popen:
+def _spawn(args: list, **kwargs) -> subprocess.Popen:
     """Start a process in its own session (Ctrl-C goes to us, who clean up), tied to our life."""
     return subprocess.Popen(args, stdin=subprocess.DEVNULL, start_new_session=True,
                             preexec_fn=_die_with_parent if _PRCTL is not None else None, **kwargs)
