@@ -9,6 +9,31 @@ from __future__ import annotations
 import numpy as np
 
 
+def _power(x: np.ndarray, p: float) -> np.ndarray:
+    """x ** p, by repeated squaring when p is a small whole number (η + 1 usually is): a few
+    multiplications instead of a transcendental `pow` per element."""
+    if p == int(p) and 1 <= p <= 64:
+        p = int(p)
+        result, base = None, x
+        while p:
+            if p & 1:
+                result = base if result is None else result * base
+            p >>= 1
+            if p:
+                base = base * base
+        return result
+    return x**p
+
+
+def _root(x: np.ndarray, p: float) -> np.ndarray:
+    """x ** (1/p), by repeated square roots when p is a power of two (η_c = 15 gives 16)."""
+    if p == int(p) and p >= 1 and (int(p) & (int(p) - 1)) == 0:
+        for _ in range(int(p).bit_length() - 1):
+            x = np.sqrt(x)
+        return x
+    return x ** (1.0 / p)
+
+
 def sbx(A: np.ndarray, B: np.ndarray, xl, xu, eta: float, prob: float, prob_var: float,
         rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     """Simulated binary crossover of parent pairs (A[i], B[i]); returns two (n, n_var) children.
@@ -34,9 +59,9 @@ def sbx(A: np.ndarray, B: np.ndarray, xl, xu, eta: float, prob: float, prob_var:
     e = eta + 1.0
 
     def betaq(beta):
-        alpha = 2.0 - beta**-e
+        alpha = 2.0 - 1.0 / _power(beta, e)
         ua = u * alpha
-        return np.where(u <= 1.0 / alpha, ua, 1.0 / (2.0 - ua)) ** (1.0 / e)
+        return _root(np.where(u <= 1.0 / alpha, ua, 1.0 / (2.0 - ua)), e)
 
     mid = 0.5 * (y1 + y2)
     half = 0.5 * diff
@@ -73,7 +98,7 @@ def polynomial_mutation(X: np.ndarray, xl, xu, eta: float, prob_var: float,
     low = u < 0.5
     p = eta + 1.0
     xy = np.where(low, hi - x, x - lo) / span  # 1 - delta1, 1 - delta2
-    xyp = xy**p
+    xyp = _power(xy, p)
     val = np.where(low, 2.0 * u + (1.0 - 2.0 * u) * xyp, 2.0 * (1.0 - u) + 2.0 * (u - 0.5) * xyp)
     vp = val ** (1.0 / p)
     Y[rows, cols] = np.minimum(np.maximum(x + np.where(low, vp - 1.0, 1.0 - vp) * span, lo), hi)
