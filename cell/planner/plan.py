@@ -4,9 +4,12 @@ scenario → robot → hands checked on the object → Pareto set of robot conta
 → for each contact, best-ranked first: grasp frames, IK, collision filter, pre-grasp
 (`cell.planner.select`) → the best-ranked reachable contact, with its q.
 
-Every contact of the Pareto set is checked, so each candidate of the result carries its status. When
-none is reachable the next non-dominated layers of everything the optimiser evaluated are tried
+Contacts are checked best-ranked first until one is reachable; the rest are "not_checked", or, with
+`ReachSettings.check_all`, checked too, so that every candidate carries its own status. When none of
+a layer is reachable the next non-dominated layer of everything the optimiser evaluated is tried
 (up to `ReachSettings.max_layers`); then `Unreachable` lists why each candidate failed.
+The robot's palm depth less the margin is the candidates' finger depth: deeper features would put
+the palm into the object.
 """
 
 from __future__ import annotations
@@ -49,9 +52,10 @@ def plan(scenario, *, robot: str | None = None, algorithm: str | None = None,
     clock.lap("setup")
 
     settings = scenario.planner
+    depth = {} if rob.palm_depth is None else {"finger_depth": rob.palm_depth - scenario.reach.margin}
     pareto = plan_contacts(obj, hands, algorithm=settings.algorithm, pop_size=settings.pop_size,
                            n_iter=settings.n_iter, seed=settings.seed, max_opening=rob.max_opening,
-                           clearance=settings.clearance)
+                           clearance=settings.clearance, **depth)
     clock.lap("contacts")
 
     checker = CollisionChecker(
@@ -66,14 +70,15 @@ def plan(scenario, *, robot: str | None = None, algorithm: str | None = None,
         for rank, i in enumerate(layer.order):
             reach = reach_contact(rob, checker, layer.points[i], layer.axes[i], layer.approaches[i],
                                   float(layer.widths[i]), scenario.reach, seed=ik_seed)
-            candidates.append(Candidate(
-                point=layer.points[i], normal=layer.normals[i], axis=layer.axes[i],
-                width=float(layer.widths[i]),
-                objectives={k: float(v[i]) for k, v in layer.objectives.items()},
-                layer=number, rank=rank, status=reach.status, collision=reach.collision,
+            candidates.append(dataclasses.replace(
+                _unchecked(layer, i, number, rank), status=reach.status, collision=reach.collision,
                 q=reach.q, tcp_pose=reach.oMtcp))
             if chosen is None and reach.status == "reachable":
                 chosen = (len(candidates) - 1, layer, i)
+                if not scenario.reach.check_all:
+                    candidates += [_unchecked(layer, j, number, later)
+                                   for later, j in enumerate(layer.order[rank + 1:], rank + 1)]
+                    break
         if chosen is not None or len(layer) == 0:
             break
     clock.lap("reach")
@@ -90,6 +95,14 @@ def plan(scenario, *, robot: str | None = None, algorithm: str | None = None,
                      tcp_pose=best.oMtcp, pregrasp_pose=best.oMpregrasp, contact=candidates[k],
                      objectives=candidates[k].objectives, scenario=scenario,
                      candidates=tuple(candidates), timings=clock.laps)
+
+
+def _unchecked(layer, i: int, number: int, rank: int) -> Candidate:
+    """Contact i of a Pareto `layer` as a candidate not (yet) checked for reachability."""
+    return Candidate(point=layer.points[i], normal=layer.normals[i], axis=layer.axes[i],
+                     width=float(layer.widths[i]),
+                     objectives={k: float(v[i]) for k, v in layer.objectives.items()},
+                     layer=number, rank=rank, status="not_checked")
 
 
 def _override(scenario: Scenario, robot, algorithm, seed) -> Scenario:

@@ -45,6 +45,8 @@ TOML format (every key is checked: a missing or misspelt key is a `ScenarioError
     n_rotations = 8                      # grasp frames tried per contact about its closing axis
     pregrasp = 0.10                      # m, pre-grasp back-off along the approach
     max_layers = 3                       # non-dominated layers tried before giving up
+    check_all = false                    # true: check every candidate of the layer, not only up
+                                         # to the first reachable one
 """
 
 from __future__ import annotations
@@ -85,12 +87,14 @@ class PlannerSettings:
 
 @dataclass(frozen=True)
 class ReachSettings:
-    """Settings of the reachability stage: clearance margin (m), grasp rotations, pre-grasp (m)."""
+    """Settings of the reachability stage: clearance margin (m), grasp rotations per contact,
+    pre-grasp back-off (m), layers tried, and whether every candidate is checked."""
 
     margin: float = 0.02
     n_rotations: int = 8
     pregrasp: float = 0.10
     max_layers: int = 3
+    check_all: bool = False
 
 
 @dataclass(frozen=True)

@@ -17,6 +17,9 @@ the TOML file's folder):
 - `closing_axis`, `approach_axis` ((3,) unit, TCP frame): the direction the jaws close along and the
   direction the hand moves in to grasp; they must be orthogonal.
 - `max_opening` (m): the widest inner gap between the jaws.
+- `palm_depth` (m, optional): how far the palm lies behind the TCP along the approach; a feature
+  must end within `palm_depth` less the collision margin of the contact for the jaws to reach round it
+  (`cell.plan` passes that as the candidates' finger depth).
 - `finger_joints` (list of joint names, may be empty): prismatic jaw joints, each set to half the
   opening (`Robot.with_opening`); empty for a gripper with fixed jaws.
 - `finger_geometries` (list of `fnmatch` patterns): collision geometries that may touch the object
@@ -53,7 +56,7 @@ RIGID_TOL = 1e-6
 """Tolerance on RᵀR = I, det R = 1 and the last row (0, 0, 0, 1) of a base pose."""
 
 _KEYS = {"name", "urdf", "srdf", "tcp_frame", "tcp_parent", "tcp_offset", "closing_axis",
-         "approach_axis", "max_opening", "finger_joints", "finger_geometries", "q_home",
+         "approach_axis", "max_opening", "palm_depth", "finger_joints", "finger_geometries", "q_home",
          "closed_form", "closed_form_d", "closed_form_a", "flange"}
 _REQUIRED = {"name", "urdf", "srdf", "tcp_frame", "closing_axis", "approach_axis", "max_opening",
              "finger_joints", "finger_geometries"}
@@ -70,6 +73,7 @@ class Robot:
     `arm_q`, `finger_q` : indices into q of the arm joints (moved by IK) and of the jaw joints.
     `finger_geometries` : indices into `collision_model.geometryObjects` of the jaw geometries.
     `closed_form` : closed-form IK (`URKinematics`, `PandaKinematics`), or None (numerical only).
+    `palm_depth` : m, palm behind the TCP along the approach, or None (unknown).
     """
 
     name: str
@@ -86,6 +90,7 @@ class Robot:
     finger_q: np.ndarray
     finger_geometries: tuple[int, ...]
     closed_form: URKinematics | PandaKinematics | None = None
+    palm_depth: float | None = None
 
     @property
     def lower(self) -> np.ndarray:
@@ -173,7 +178,8 @@ def load_robot(path) -> Robot:
                  tcp_frame_id=model.getFrameId(spec["tcp_frame"]), q_home=q_home,
                  max_opening=float(spec["max_opening"]), closing_axis=closing,
                  approach_axis=approach, arm_q=arm_q, finger_q=finger_q, finger_geometries=fingers,
-                 closed_form=closed_form)
+                 closed_form=closed_form,
+                 palm_depth=None if "palm_depth" not in spec else float(spec["palm_depth"]))
 
 
 def check_base_pose(base_pose) -> np.ndarray:

@@ -1,3 +1,4 @@
+import dataclasses
 import functools
 
 import pytest
@@ -7,10 +8,12 @@ import cell
 
 @functools.cache
 def _plan(scenario: str, robot: str):
-    return cell.plan(scenario, robot=robot)
+    s = cell.load_scenario(scenario)
+    return cell.plan(dataclasses.replace(s, reach=dataclasses.replace(s.reach, check_all=True)), robot=robot)
 
 
 @pytest.fixture(scope="session")
 def planned():
-    """`planned(scenario, robot)`: one plan per pair for the whole session (planning is deterministic)."""
+    """`planned(scenario, robot)`: one plan per pair for the whole session (planning is deterministic),
+    with every candidate checked (`check_all`), so each carries its own status."""
     return _plan

@@ -145,3 +145,12 @@ def test_hands_off_the_object_are_refused_with_the_distance():
     hands[0, 2] += 0.3
     with pytest.raises(cell.errors.HandsError, match="m from"):
         cell.plan(dataclasses.replace(s, hands=hands))
+
+
+@pytest.mark.parametrize("scenario", ["table", "chair"])
+def test_stopping_at_the_first_reachable_candidate_chooses_the_same_grasp(planned, scenario):
+    full, fast = planned(scenario, "panda"), cell.plan(scenario, robot="panda")
+    k = [c.status for c in fast.candidates].index("chosen")
+    assert [c.status for c in fast.candidates[:k]] == [c.status for c in full.candidates[:k]]
+    assert all(c.status == "not_checked" for c in fast.candidates[k + 1:])
+    np.testing.assert_allclose(fast.q, full.q, atol=1e-9)
