@@ -24,11 +24,12 @@ import json
 import sys
 import time
 
+from cell.moo.mopso import VARIANTS
+
 HELP = "benchmark MOPSO, NSGA-II and MOGWO on SCH, KUR, FON, ZDT1, ZDT6 (Spacing, GD, time, IGD, HV)"
 
 DEFAULT_PROBLEMS = ("SCH", "KUR", "FON", "ZDT1", "ZDT6")
 DEFAULT_ALGORITHMS = ("mopso", "nsga2", "mogwo")
-MOPSO_VARIANTS = {"smpso": {"velocity": "smpso", "archive": "crowding"}, "coello": {}}
 LABELS = {"mopso": "MOPSO", "nsga2": "NSGA-II", "mogwo": "MOGWO", "pymoo": "pymoo NSGA-II"}
 COLOURS = {"mopso": "tab:blue", "nsga2": "tab:green", "mogwo": "tab:orange", "pymoo": "tab:purple"}
 METRICS = ("spacing", "gd", "igd", "hv", "time")
@@ -47,7 +48,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="comma-separated problems (SCH,KUR,FON,ZDT1,ZDT6; also ZDT2,ZDT3,ZDT4)")
     parser.add_argument("--algorithms", type=_names, default=list(DEFAULT_ALGORITHMS),
                         help="comma-separated algorithms (mopso,nsga2,mogwo)")
-    parser.add_argument("--mopso", choices=sorted(MOPSO_VARIANTS), default="smpso",
+    parser.add_argument("--mopso", choices=sorted(VARIANTS), default="smpso",
                         help="MOPSO variant: smpso (SMPSO velocity + crowding archive, default) or coello (the paper's)")
     parser.add_argument("--peer", choices=["pymoo"], default=None, help="also run pymoo's NSGA-II (needs the 'bench' extra)")
     parser.add_argument("--front-points", type=int, default=1000, help="points of the true front for GD/IGD (1000)")
@@ -98,7 +99,7 @@ def run(args) -> int:
     algorithms = list(args.algorithms)
     for name in algorithms:
         options_class(name)  # raises UnknownName for a bad name
-    options = {name: (MOPSO_VARIANTS[args.mopso] if name == "mopso" else {}) for name in algorithms}
+    options = {name: (VARIANTS[args.mopso] if name == "mopso" else {}) for name in algorithms}
     columns = algorithms + (["pymoo"] if args.peer else [])
     peer = _pymoo_runner() if args.peer else None
 

@@ -36,6 +36,12 @@ from cell.errors import InputError
 from cell.moo.archive import GridArchive
 
 
+#: Named MOPSO variants as `minimize` options: the paper's update and grid archive ("coello"), and
+#: SMPSO's velocity constriction with a crowding-distance archive ("smpso", which the benchmark and
+#: the grasp planner use by default).
+VARIANTS = {"coello": {}, "smpso": {"velocity": "smpso", "archive": "crowding"}}
+
+
 @dataclass(frozen=True)
 class MOPSOOptions:
     """Options of `minimize(..., algorithm="mopso")`; the defaults are the article's and Coello's.

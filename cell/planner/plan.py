@@ -20,8 +20,9 @@ import time
 import numpy as np
 
 from cell.contact import check_hands
-from cell.errors import ScenarioError, Unreachable
+from cell.errors import ScenarioError, UnknownName, Unreachable
 from cell.grasp import plan_contacts
+from cell.moo.mopso import VARIANTS
 from cell.planner.result import Candidate, GraspPlan
 from cell.planner.scenario import Scenario, load_scenario
 from cell.planner.select import reach_contact
@@ -52,10 +53,14 @@ def plan(scenario, *, robot: str | None = None, algorithm: str | None = None,
     clock.lap("setup")
 
     settings = scenario.planner
-    depth = {} if rob.palm_depth is None else {"finger_depth": rob.palm_depth - scenario.reach.margin}
+    options = {} if rob.palm_depth is None else {"finger_depth": rob.palm_depth - scenario.reach.margin}
+    if settings.algorithm == "mopso":
+        if settings.mopso not in VARIANTS:
+            raise UnknownName("MOPSO variant", settings.mopso, VARIANTS)
+        options.update(VARIANTS[settings.mopso])
     pareto = plan_contacts(obj, hands, algorithm=settings.algorithm, pop_size=settings.pop_size,
                            n_iter=settings.n_iter, seed=settings.seed, max_opening=rob.max_opening,
-                           clearance=settings.clearance, **depth)
+                           clearance=settings.clearance, **options)
     clock.lap("contacts")
 
     checker = CollisionChecker(

@@ -34,7 +34,9 @@ TOML format (every key is checked: a missing or misspelt key is a `ScenarioError
     rpy = [0.0, 0.0, 0.0]                # optional, rad
 
     [planner]                            # optional: settings of cell.plan_contacts
-    algorithm = "mopso"
+    algorithm = "mopso"                  # mopso, nsga2 or mogwo
+    mopso = "smpso"                      # MOPSO variant: smpso (constricted velocity, crowding
+                                         # archive) or coello (the paper's update, grid archive)
     pop_size = 100
     n_iter = 100
     seed = 0
@@ -76,9 +78,11 @@ class Obstacle:
 
 @dataclass(frozen=True)
 class PlannerSettings:
-    """Settings of the contact planner (`cell.plan_contacts`)."""
+    """Settings of the contact planner (`cell.plan_contacts`); `mopso` names a `cell.moo.mopso.VARIANTS`
+    entry, used when `algorithm` is "mopso"."""
 
     algorithm: str = "mopso"
+    mopso: str = "smpso"
     pop_size: int = 100
     n_iter: int = 100
     seed: int | None = 0
