@@ -12,9 +12,43 @@ crowded points first (crowding distance, as SMPSO's archive); the grid still ser
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
+from cell.errors import InputError
 from cell.moo.pareto import _nd_unique
+
+
+@dataclass(frozen=True)
+class ArchiveOptions:
+    """The archive's options, shared by `MOPSOOptions` and `MOGWOOptions`.
+
+    archive_size : archive capacity, the size of the returned set (None: pop_size).
+    n_div : grid intervals per objective. inflation : grid widening (a fraction of the range).
+    pressure : leader roulette weight 1/count^pressure.
+    archive : "grid" (truncation in the most crowded hypercubes, the papers') or "crowding"
+        (least crowding distance first, as SMPSO's archive).
+    """
+
+    archive_size: int | None = None
+    n_div: int = 10
+    inflation: float = 0.1
+    pressure: float = 1.0
+    archive: str = "grid"
+
+    def __post_init__(self):
+        if self.archive_size is not None and int(self.archive_size) < 1:
+            raise InputError(f"archive_size must be a positive integer or None, got {self.archive_size!r}")
+        if int(self.n_div) < 1:
+            raise InputError(f"n_div must be a positive integer, got {self.n_div!r}")
+        if self.inflation < 0:
+            raise InputError(f"inflation must be >= 0, got {self.inflation!r}")
+        if self.archive not in ("grid", "crowding"):
+            raise InputError(f"archive must be 'grid' or 'crowding', got {self.archive!r}")
+
+    def make_archive(self, pop_size: int, rng: np.random.Generator) -> "GridArchive":
+        return GridArchive(self.archive_size or pop_size, self.n_div, self.inflation, rng, self.archive)
 
 
 class GridArchive:

@@ -16,38 +16,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cell.errors import InputError
-from cell.moo.archive import GridArchive
+from cell.moo.archive import ArchiveOptions, GridArchive
 
 
 @dataclass(frozen=True)
-class MOGWOOptions:
+class MOGWOOptions(ArchiveOptions):
     """Options of `minimize(..., algorithm="mogwo")`; defaults after Mirjalili et al. (2016).
 
-    archive_size : archive capacity, the size of the returned set (None: pop_size).
-    n_div : grid intervals per objective (the paper's nGrid = 10). inflation : grid widening (α = 0.1).
-    pressure : leader roulette weight 1/count^pressure. a_start, a_end : the a schedule, linear.
-    archive : "grid" (truncation in crowded hypercubes, the paper's) or "crowding" (least crowding
-        distance first, as MOPSO's option).
+    The archive's (`ArchiveOptions`: the paper's nGrid = 10, α = 0.1), and a_start, a_end: the a
+    schedule, linear.
     """
 
-    archive_size: int | None = None
-    n_div: int = 10
-    inflation: float = 0.1
-    pressure: float = 1.0
     a_start: float = 2.0
     a_end: float = 0.0
-    archive: str = "grid"
-
-    def __post_init__(self):
-        if self.archive_size is not None and int(self.archive_size) < 1:
-            raise InputError(f"archive_size must be a positive integer or None, got {self.archive_size!r}")
-        if int(self.n_div) < 1:
-            raise InputError(f"n_div must be a positive integer, got {self.n_div!r}")
-        if self.inflation < 0:
-            raise InputError(f"inflation must be >= 0, got {self.inflation!r}")
-        if self.archive not in ("grid", "crowding"):
-            raise InputError(f"archive must be 'grid' or 'crowding', got {self.archive!r}")
 
 
 def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: MOGWOOptions):
@@ -57,7 +38,7 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     """
     xl, xu = problem.xl, problem.xu
     n, d = pop_size, problem.n_var
-    archive = GridArchive(options.archive_size or pop_size, options.n_div, options.inflation, rng, options.archive)
+    archive = options.make_archive(pop_size, rng)
     X = xl + rng.random((n, d)) * (xu - xl)
     archive.update(X, problem.evaluate(X))
     T = max(n_iter - 1, 1)

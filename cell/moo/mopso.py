@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cell.errors import InputError
-from cell.moo.archive import GridArchive
+from cell.moo.archive import ArchiveOptions
 
 
 #: Named MOPSO variants as `minimize` options: the paper's update and grid archive ("coello"), and
@@ -43,46 +43,32 @@ VARIANTS = {"coello": {}, "smpso": {"velocity": "smpso", "archive": "crowding"}}
 
 
 @dataclass(frozen=True)
-class MOPSOOptions:
+class MOPSOOptions(ArchiveOptions):
     """Options of `minimize(..., algorithm="mopso")`; the defaults are the article's and Coello's.
 
-    archive_size : archive capacity, the size of the returned set (None: pop_size).
-    n_div : grid intervals per objective. inflation : grid widening on each side, × range.
-    pressure : leader roulette weight 1/count^pressure (1 = Coello's 10/count).
+    The archive's (`ArchiveOptions`; n_div 30, pressure 1 = Coello's 10/count), and:
     w_start, w_end : inertia weight, linear over the run. c1, c2 : cognitive, social factors.
     mutation : Coello's mutation rate (pm = (1 − t/T)^(1/mutation)); 0 switches mutation off.
     velocity : "coello" (the paper's update) or "smpso" (SMPSO's constriction; c1, c2 then unused).
-    archive : "grid" (truncation in the most crowded hypercubes, the paper's) or "crowding".
     vmax : velocity limit per component as a fraction of (xu − xl); None: no limit for "coello",
         1/2 for "smpso".
     """
 
-    archive_size: int | None = None
     n_div: int = 30
-    inflation: float = 0.1
-    pressure: float = 1.0
     w_start: float = 0.9
     w_end: float = 0.4
     c1: float = 2.0
     c2: float = 2.0
     mutation: float = 0.5
     velocity: str = "coello"
-    archive: str = "grid"
     vmax: float | None = None
 
     def __post_init__(self):
-        if self.archive_size is not None and int(self.archive_size) < 1:
-            raise InputError(f"archive_size must be a positive integer or None, got {self.archive_size!r}")
-        if int(self.n_div) < 1:
-            raise InputError(f"n_div must be a positive integer, got {self.n_div!r}")
-        if self.inflation < 0:
-            raise InputError(f"inflation must be >= 0, got {self.inflation!r}")
+        super().__post_init__()
         if self.mutation < 0:
             raise InputError(f"mutation must be >= 0, got {self.mutation!r}")
         if self.velocity not in ("coello", "smpso"):
             raise InputError(f"velocity must be 'coello' or 'smpso', got {self.velocity!r}")
-        if self.archive not in ("grid", "crowding"):
-            raise InputError(f"archive must be 'grid' or 'crowding', got {self.archive!r}")
         if self.vmax is not None and not self.vmax > 0:
             raise InputError(f"vmax must be > 0 or None, got {self.vmax!r}")
 
@@ -96,7 +82,7 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     span = xu - xl
     n, d = pop_size, problem.n_var
     smpso = options.velocity == "smpso"
-    archive = GridArchive(options.archive_size or pop_size, options.n_div, options.inflation, rng, options.archive)
+    archive = options.make_archive(pop_size, rng)
 
     x = xl + rng.random((n, d)) * span
     v = np.zeros((n, d))

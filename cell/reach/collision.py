@@ -37,7 +37,7 @@ import trimesh
 
 from cell.errors import InputError
 from cell.reach.human import HumanBody
-from cell.reach.robots import Robot, check_base_pose
+from cell.reach.robots import Robot, as_rigid, check_base_pose
 
 #: Default clearance between the robot and anything it may not touch, m.
 MARGIN = 0.02
@@ -59,7 +59,7 @@ class Box:
         size = np.asarray(self.size, dtype=float)
         if size.shape != (3,) or not np.all(size > 0):
             raise InputError(f"Box {self.name!r}: size must be 3 positive extents (m), got {self.size}")
-        check_base_pose(self.pose)
+        as_rigid(self.pose, f"Box {self.name!r} pose", InputError)
 
 
 @dataclass(frozen=True)

@@ -34,7 +34,7 @@ import pinocchio as pin
 from scipy.linalg.lapack import dposv
 
 from cell.errors import InputError
-from cell.reach.robots import RIGID_TOL, Robot, rigid_error
+from cell.reach.robots import Robot, as_rigid
 
 
 @dataclass(frozen=True)
@@ -324,13 +324,7 @@ def _cost(result: IKResult) -> float:
 
 
 def _target(oMtarget) -> pin.SE3:
-    if isinstance(oMtarget, pin.SE3):
-        oMtarget = oMtarget.homogeneous
-    M = np.asarray(oMtarget, dtype=float)
-    if M.shape != (4, 4) or rigid_error(M) > RIGID_TOL:
-        raise InputError(f"oMtarget must be a finite (4, 4) rigid transform or pin.SE3 (orthonormal "
-                         f"rotation, det +1, last row 0 0 0 1), got:\n{M}")
-    return pin.SE3(M)
+    return pin.SE3(as_rigid(oMtarget, "oMtarget", InputError))
 
 
 def _start(robot: Robot, q0) -> np.ndarray:

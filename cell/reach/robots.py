@@ -184,12 +184,17 @@ def load_robot(path) -> Robot:
 
 def check_base_pose(base_pose) -> np.ndarray:
     """`base_pose` as a (4, 4) float rigid transform `oMbase` (world frame, m); `RobotError` if not one."""
-    if isinstance(base_pose, pin.SE3):
-        base_pose = base_pose.homogeneous
-    M = np.asarray(base_pose, dtype=float)
+    return as_rigid(base_pose, "base_pose", RobotError)
+
+
+def as_rigid(M, what: str, error: type[Exception] = RobotError) -> np.ndarray:
+    """`M` (a (4, 4) array or `pin.SE3`) as a (4, 4) float rigid transform; `error` naming `what` if not."""
+    if isinstance(M, pin.SE3):
+        M = M.homogeneous
+    M = np.asarray(M, dtype=float)
     if M.shape != (4, 4) or rigid_error(M) > RIGID_TOL:
-        raise RobotError(f"base_pose must be a finite 4x4 rigid transform (rotation orthonormal with "
-                         f"det +1, last row 0 0 0 1), got:\n{M}")
+        raise error(f"{what} must be a finite 4x4 rigid transform or pin.SE3 (rotation orthonormal with "
+                    f"det +1, last row 0 0 0 1), got:\n{M}")
     return M
 
 
