@@ -7,13 +7,17 @@ Add a scenario: one line in GOLDEN_SCENES (name → function making its Scene), 
 
 import pytest
 
-from cell.view import render
+import cell
+
+from cell.view import render, scene_from_plan
 from viewtest import (GOLDEN_DIR, GOLDEN_FRACTION_TOL, GOLDEN_MEAN_TOL, chair_scene, compare_golden,
                       image_difference, table_scene)
 
 GOLDEN_SCENES = {
     "table_panda": lambda: table_scene("panda"),
     "chair_ur5": chair_scene,
+    # one per built-in scenario, as planned: robot at the chosen q, candidates by status
+    **{f"plan_{name}": (lambda name=name: scene_from_plan(cell.plan(name))) for name in cell.scenario_names()},
 }
 
 
