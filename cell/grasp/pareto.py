@@ -1,7 +1,7 @@
 """`ParetoSet`: the non-dominated robot contacts, their ranking, and the later non-dominated layers.
 
-The pool is every candidate the optimiser evaluated. It is sorted into non-dominated layers (moocore's
-`pareto_rank`; a candidate with an infinite objective comes after every finite one, as in `cell.moo`).
+The pool is every candidate the optimiser evaluated. It is sorted into non-dominated layers
+(`cell.moo.non_dominated_rank`; a candidate with an infinite objective comes after every finite one).
 Layer 0 is the Pareto set; `layer(i)` gives the i-th, for when no contact of the earlier ones is reachable.
 
 Best compromise (the ranking `order`, `best` = `order[0]`): within a layer, each objective is
@@ -15,10 +15,10 @@ from __future__ import annotations
 import dataclasses
 import time
 
-import moocore
 import numpy as np
 
 from cell.contact import Candidates
+from cell.moo import non_dominated_rank
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -70,19 +70,8 @@ class ParetoSet:
 def make_pool(candidates: Candidates, values: dict, F: np.ndarray, timings: dict) -> Pool:
     """Sort evaluated candidates into non-dominated layers; `timings` gains the "sort" stage."""
     start = time.perf_counter()
-    rank = layer_rank(F)
+    rank = non_dominated_rank(F)
     return Pool(candidates, values, F, rank, {**timings, "sort": time.perf_counter() - start})
-
-
-def layer_rank(F: np.ndarray) -> np.ndarray:
-    """Non-dominated layer (n,) int of each row of F (n, m), minimised; rows with +inf come last."""
-    rank = np.zeros(len(F), dtype=int)
-    finite = np.isfinite(F).all(axis=1)
-    if finite.any():
-        rank[finite] = moocore.pareto_rank(F[finite])
-    if (~finite).any():
-        rank[~finite] = rank[finite].max(initial=-1) + 1 + moocore.pareto_rank(F[~finite])
-    return rank
 
 
 def compromise_order(F: np.ndarray) -> np.ndarray:

@@ -17,8 +17,6 @@ front of 67) run along the whole back rail and posts; stool 32/32, plank 5/5, cr
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 from cell.contact import check_hands, generate_candidates, to_object_frame
@@ -27,6 +25,7 @@ from cell.grasp.metrics import area, com_distance, ferrari_canny, inertial_load
 from cell.grasp.pareto import ParetoSet, make_pool, pareto_layer
 from cell.grasp.problem import ContactProblem
 from cell.moo import minimize
+from cell.timing import StageClock
 
 #: `algorithm` value that skips the optimiser and ranks every candidate: the exact Pareto set of the
 #: candidate set, for comparison (the candidates are few, so it is also fast).
@@ -81,7 +80,7 @@ def plan_contacts(obj, hands, *, objectives=("area", "com_distance", "inertial_l
     for what, value in (("accel", accel), ("ang_accel", ang_accel), ("mu", mu)):
         if not np.isfinite(value) or value < 0.0:
             raise GraspSettingsError(f"{what}: {value}; expected a finite value >= 0")
-    clock = _Clock()
+    clock = StageClock()
     hands = check_hands(obj, hands)
     clock.lap("hands")
     cand = generate_candidates(obj, hands, max_opening=max_opening, clearance=clearance,
@@ -109,17 +108,6 @@ def plan_contacts(obj, hands, *, objectives=("area", "com_distance", "inertial_l
     seen = np.flatnonzero(problem.evaluated)
     pool = make_pool(cand.take(seen), {name: v[seen] for name, v in values.items()}, F[seen], clock.laps)
     return pareto_layer(pool, 0)
-
-
-class _Clock:
-    """Wall time of consecutive stages, s."""
-
-    def __init__(self):
-        self.laps, self._last = {}, time.perf_counter()
-
-    def lap(self, stage: str) -> None:
-        now = time.perf_counter()
-        self.laps[stage], self._last = now - self._last, now
 
 
 def _objective_names(objectives) -> tuple[str, ...]:

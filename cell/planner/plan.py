@@ -15,7 +15,6 @@ the palm into the object.
 from __future__ import annotations
 
 import dataclasses
-import time
 
 import numpy as np
 
@@ -30,6 +29,7 @@ from cell.reach import check_base_pose
 from cell.reach import robot as load_robot
 from cell.reach.collision import Box, CollisionChecker
 from cell.reach.human import human_body
+from cell.timing import StageClock
 
 #: Nothing of the object or the person may be closer than this to the robot's base origin, m.
 BASE_CLEARANCE = 0.12
@@ -43,7 +43,7 @@ def plan(scenario, *, robot: str | None = None, algorithm: str | None = None,
     Returns a `GraspPlan` (world frame, m, rad). Raises `ScenarioError`, `HandsError`,
     `UnknownName` for bad input, `Unreachable` when no candidate can be grasped.
     """
-    clock = _Clock()
+    clock = StageClock()
     scenario = _override(load_scenario(scenario), robot, algorithm, seed)
     rob = load_robot(scenario.robot)
     oMbase = check_base_pose(scenario.base_pose)
@@ -149,14 +149,3 @@ def _unreachable_message(scenario: Scenario, candidates: list[Candidate]) -> str
         lines.append(f"  ... and {len(candidates) - 20} more")
     lines.append("move the robot base closer to the object or free the approach")
     return "\n".join(lines)
-
-
-class _Clock:
-    def __init__(self):
-        self.laps: dict[str, float] = {}
-        self._last = time.perf_counter()
-
-    def lap(self, stage: str) -> None:
-        now = time.perf_counter()
-        self.laps[stage] = now - self._last
-        self._last = now
