@@ -16,10 +16,7 @@ import trimesh
 
 from cell.errors import MeshError, PoseError
 from cell.object.builtin import builtin_mesh, builtin_objects, builtin_spec
-
-#: Tolerance on a pose's rotation block: |RᵀR − I| and |det R − 1| must stay below it.
-POSE_TOL = 1e-6
-
+from cell.pose import as_rigid
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class GraspObject:
@@ -56,7 +53,7 @@ def load_object(source, *, mass=None, scale=1.0, pose=None, com=None, inertia=No
     name, mesh, default_mass = _source_mesh(source)
     mass = _check_mass(default_mass if mass is None else mass, name)
     scale = _check_scale(scale)
-    oMobj = _check_pose(pose)
+    oMobj = np.eye(4) if pose is None else as_rigid(pose, "pose", PoseError)
     if scale != 1.0:
         mesh.apply_scale(scale)
     if convex_hull:
@@ -123,22 +120,6 @@ def _check_scale(scale) -> float:
     if not np.isfinite(scale) or scale <= 0.0:
         raise MeshError(f"scale {scale}: expected a finite factor > 0 (e.g. 0.001 for millimetres)")
     return scale
-
-
-def _check_pose(pose) -> np.ndarray:
-    if pose is None:
-        return np.eye(4)
-    oMobj = np.asarray(pose, dtype=float)
-    if oMobj.shape != (4, 4):
-        raise PoseError(f"pose: shape {oMobj.shape}; expected a (4, 4) homogeneous transform oMobj")
-    if not np.isfinite(oMobj).all():
-        raise PoseError("pose: contains NaN or inf; expected a finite (4, 4) rigid transform")
-    R = oMobj[:3, :3]
-    if (np.abs(R.T @ R - np.eye(3)).max() > POSE_TOL or abs(np.linalg.det(R) - 1.0) > POSE_TOL
-            or np.abs(oMobj[3] - (0, 0, 0, 1)).max() > POSE_TOL):
-        raise PoseError("pose: not a rigid transform (rotation block must be orthonormal with det +1, "
-                        "last row [0, 0, 0, 1]); use `scale` for scaling")
-    return oMobj
 
 
 def _mesh_mass_properties(mesh: trimesh.Trimesh, mass: float, name: str):

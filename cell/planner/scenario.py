@@ -56,7 +56,6 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import importlib.resources
-import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -65,6 +64,7 @@ from typing import Any
 import numpy as np
 
 from cell.errors import ScenarioError, UnknownName
+from cell.pose import pose_from_xyz_rpy
 
 
 @dataclass(frozen=True)
@@ -122,20 +122,6 @@ class Scenario:
     planner: PlannerSettings = field(default_factory=PlannerSettings)
     reach: ReachSettings = field(default_factory=ReachSettings)
     description: str = ""
-
-
-def pose_from_xyz_rpy(position, rpy=(0.0, 0.0, 0.0)) -> np.ndarray:
-    """(4, 4) rigid transform from a position (m) and roll-pitch-yaw (rad), R = Rz(y) Ry(p) Rx(r)."""
-    r, p, y = (float(a) for a in rpy)
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-    M = np.eye(4)
-    M[:3, :3] = [
-        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-        [-sp, cp * sr, cp * cr],
-    ]
-    M[:3, 3] = position
-    return M
 
 
 def scenario_names() -> list[str]:

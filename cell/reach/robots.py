@@ -40,7 +40,6 @@ import fnmatch
 import functools
 import importlib.metadata
 import importlib.resources
-import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -49,11 +48,10 @@ import numpy as np
 import pinocchio as pin
 
 from cell.errors import FrameNotFound, GripperTooSmall, RobotError, UnknownName
+from cell.pose import as_rigid
 from cell.reach.panda_ik import PandaKinematics, panda_kinematics
 from cell.reach.ur_ik import URKinematics, ur_kinematics
 
-RIGID_TOL = 1e-6
-"""Tolerance on RᵀR = I, det R = 1 and the last row (0, 0, 0, 1) of a base pose."""
 
 _KEYS = {"name", "urdf", "srdf", "tcp_frame", "tcp_parent", "tcp_offset", "closing_axis",
          "approach_axis", "max_opening", "palm_depth", "finger_joints", "finger_geometries", "q_home",
@@ -185,32 +183,6 @@ def load_robot(path) -> Robot:
 def check_base_pose(base_pose) -> np.ndarray:
     """`base_pose` as a (4, 4) float rigid transform `oMbase` (world frame, m); `RobotError` if not one."""
     return as_rigid(base_pose, "base_pose", RobotError)
-
-
-def as_rigid(M, what: str, error: type[Exception] = RobotError) -> np.ndarray:
-    """`M` (a (4, 4) array or `pin.SE3`) as a (4, 4) float rigid transform; `error` naming `what` if not."""
-    if isinstance(M, pin.SE3):
-        M = M.homogeneous
-    M = np.asarray(M, dtype=float)
-    if M.shape != (4, 4) or rigid_error(M) > RIGID_TOL:
-        raise error(f"{what} must be a finite 4x4 rigid transform or pin.SE3 (rotation orthonormal with "
-                    f"det +1, last row 0 0 0 1), got:\n{M}")
-    return M
-
-
-def rigid_error(M: np.ndarray) -> float:
-    """How far a (4, 4) array is from a rigid transform: max |RᵀR − I|, |last row − (0 0 0 1)|;
-    inf if it holds NaN/inf or a reflection."""
-    R = M[:3, :3]
-    error = max(abs(R.T @ R - _EYE3).max(), abs(M[3] - _LAST_ROW).max())
-    triple = R[0, 0] * (R[1, 1] * R[2, 2] - R[1, 2] * R[2, 1]) \
-        - R[0, 1] * (R[1, 0] * R[2, 2] - R[1, 2] * R[2, 0]) \
-        + R[0, 2] * (R[1, 0] * R[2, 1] - R[1, 1] * R[2, 0])
-    finite = error == error and math.isfinite(M[:3, 3].sum())
-    return float(error) if triple > 0 and finite else math.inf
-
-
-_EYE3, _LAST_ROW = np.eye(3), np.array([0.0, 0.0, 0.0, 1.0])
 
 
 def _erd_share() -> Path:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from cell.errors import ScenarioError, UnknownName
-from cell.planner.scenario import load_scenario, pose_from_xyz_rpy, scenario_names
+from cell.planner.scenario import load_scenario, scenario_names
 
 TABLE = """
 [object]
@@ -43,16 +43,6 @@ def test_minimal_file_loads_with_defaults_and_places_object_and_robot(tmp_path):
     np.testing.assert_allclose(s.object.mesh.bounds[0, 2], 0.05, atol=1e-6)  # lifted by the pose
     np.testing.assert_allclose(s.base_pose[:3, 0], [-1.0, 0.0, 0.0], atol=1e-12)  # yaw pi
     assert s.hands.shape == (2, 3)
-
-
-def test_pose_from_rpy_is_rz_ry_rx():
-    M = pose_from_xyz_rpy([1, 2, 3], [0.3, -0.2, 1.1])
-    r, p, y = 0.3, -0.2, 1.1
-    Rx = np.array([[1, 0, 0], [0, np.cos(r), -np.sin(r)], [0, np.sin(r), np.cos(r)]])
-    Ry = np.array([[np.cos(p), 0, np.sin(p)], [0, 1, 0], [-np.sin(p), 0, np.cos(p)]])
-    Rz = np.array([[np.cos(y), -np.sin(y), 0], [np.sin(y), np.cos(y), 0], [0, 0, 1]])
-    np.testing.assert_allclose(M[:3, :3], Rz @ Ry @ Rx, atol=1e-12)
-    np.testing.assert_allclose(M[:3, 3], [1, 2, 3])
 
 
 @pytest.mark.parametrize("old, new, message", [

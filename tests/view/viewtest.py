@@ -19,7 +19,8 @@ import numpy as np
 from PIL import Image
 
 import cell
-from cell.planner.scenario import Obstacle, pose_from_xyz_rpy
+from cell.planner.scenario import Obstacle
+from cell.pose import pose_from_xyz_rpy
 from cell.view import COLOURS, Scene
 from cell.view.scene import status_colours
 
