@@ -37,7 +37,8 @@ import trimesh
 
 from cell.errors import InputError
 from cell.reach.human import HumanBody
-from cell.reach.robots import Robot, as_rigid, check_base_pose
+from cell.pose import as_rigid
+from cell.reach.robots import Robot, check_base_pose
 
 #: Default clearance between the robot and anything it may not touch, m.
 MARGIN = 0.02
