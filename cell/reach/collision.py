@@ -36,8 +36,8 @@ import pinocchio as pin
 import trimesh
 
 from cell.errors import InputError
-from cell.reach.human import HumanBody
 from cell.pose import as_rigid
+from cell.reach.human import HumanBody
 from cell.reach.robots import Robot, check_base_pose
 
 #: Default clearance between the robot and anything it may not touch, m.
