@@ -16,9 +16,10 @@ is solved again for the others (then q is projected on the box). An attempt stop
 Where attempts start (`_starts`): a complete closed form (UR, `cell.reach.ur_ik`) gives every
 solution, nearest first, and nothing else is tried; otherwise a reference q_ref, q0 or the nearest
 entry of a fixed seed library (TCP poses of a Halton sequence of configurations): for the Panda
-(`cell.reach.panda_ik`) first the exact solutions that keep q_ref's q7, then q_ref, then exact
-solutions over a q7 grid; then other near library entries; then uniform random configurations
-from the one generator made from `seed`.
+(`cell.reach.panda_ik`) first the exact solutions over q7 — q_ref's q7, then samples of the arcs
+of q7 where q4 exists, refined where the other joints' limits leave a narrow window — then q_ref;
+then other near library entries; then uniform random configurations from the one generator made
+from `seed`.
 """
 
 from __future__ import annotations
@@ -157,24 +158,25 @@ def _starts(robot, work, target, q0, seed, options):
 
     With a complete closed form (UR): its solutions within the limits, nearest q0 (or home) first,
     and nothing else (none means out of reach). Otherwise q_ref = q0, or the seed library's entry
-    nearest the target; with a Panda closed form, first its exact solutions at q_ref's q7, then
-    q_ref, then the closed form over the q7 grid; then the other near library entries; then
-    uniform random draws from the generator made from `seed`. Each closed-form set is ranked by
-    its largest joint difference to q_ref. Only the library and random starts count against
-    `max_restarts`: closed-form starts are exact and cost one FK check each.
+    nearest the target; with a Panda closed form, first its exact solutions over q7
+    (`PandaKinematics.solutions`: q_ref's q7 first), then q_ref; then the other near library
+    entries; then uniform random draws from the generator made from `seed`. Each closed-form set
+    is ranked by its largest joint difference to q_ref. Only the library and random starts count
+    against `max_restarts`: closed-form starts are exact and cost one FK check each.
     """
     n = work.n_arm
     closed = robot.closed_form
 
-    def closed_form_starts(q_ref, **free):
-        Q = closed.inverse(target.homogeneous, work.lower, work.upper, q_ref[:n], **free)
+    def ranked(Q, q_ref):
         for qa in Q[np.argsort(np.abs(Q - q_ref[:n]).max(axis=1))]:
             q = q_ref.copy()
             q[:n] = qa
             yield q, False
 
     if closed is not None and closed.complete:
-        yield from closed_form_starts(work.q_home if q0 is None else _start(robot, q0))
+        q_ref = work.q_home if q0 is None else _start(robot, q0)
+        Q = closed.inverse(target.homogeneous, work.lower, work.upper, q_ref[:n])
+        yield from ranked(Q, q_ref)
         return
     d = work.distances(target)
     if q0 is None:
@@ -183,13 +185,10 @@ def _starts(robot, work, target, q0, seed, options):
     else:
         q_ref = _start(robot, q0)
     if closed is not None:
-        # Panda: first the exact solutions that keep q_ref's q7, then q_ref itself, then the q7 grid.
-        yield from closed_form_starts(q_ref, q7=[q_ref[6]])
-        yield q_ref, False
-        for q7 in closed.q7[np.argsort(np.abs(closed.q7 - q_ref[6]))]:
-            yield from closed_form_starts(q_ref, q7=[q7])
-    else:
-        yield q_ref, False
+        # Panda: the exact solutions over q7 (q_ref's first), each set nearest q_ref first.
+        for Q in closed.solutions(target.homogeneous, work.lower, work.upper, q_ref[:n]):
+            yield from ranked(Q, q_ref)
+    yield q_ref, False
     rng, order = None, work.nearest(d)[0 if q0 is not None else 1:]
     for restart in range(1, options.max_restarts + 1):
         q = q_ref.copy()

@@ -8,12 +8,20 @@ q3, and the remaining offset gives q5 — up to 4 solutions per q7, each joint c
 as soon as it is known. Written here in scalar maths, in the flange frame `panda_link8` of the Franka
 DH convention: d1, d3, d5, d7 (flange) along z, a4 (= −a5) and a7 offsets. A constant `flangeMtcp`, read from the model at load
 time, maps the TCP target to the flange; the result is checked against Pinocchio there.
+
+Which q7 to try: q4 depends on q7 only through the distance from the shoulder to the wrist point
+p6, which moves on a circle as q7 turns, so the q7 values where q4 exists within its limits form
+at most two arcs, found in closed form (`q7_arcs`). Near full stretch (q4 close to its upper
+limit) they are narrower than any fixed grid's step; sampling each arc at least once and
+refining the arcs where no sample solves (the other joints' limits narrow them further) leaves
+out only windows of solutions narrower than `q7_step` / 2**(`refinements` + 1) (0.014 rad).
 """
 
 from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,30 +35,107 @@ SINGULAR = 1e-3
 
 @dataclass(frozen=True, eq=False)
 class PandaKinematics:
-    """Franka DH lengths (m): `d` = (d1, d3, d5, d7), `a` = (a4, a7); `flangeMtcp` (4, 4); `q7` the
-    (k,) values of q7 tried, rad."""
+    """Franka DH lengths (m): `d` = (d1, d3, d5, d7), `a` = (a4, a7); `flangeMtcp` (4, 4);
+    `q7_step` (rad) the widest spacing of the first q7 samples over an arc; `refinements` how many
+    times an arc without a solution is sampled again twice as finely."""
 
     d: np.ndarray
     a: np.ndarray
     flangeMtcp: np.ndarray
-    q7: np.ndarray
+    q7_step: float = 0.23
+    refinements: int = 3
     #: Sampling q7 can miss solutions that exist only between samples.
     complete = False
 
     def inverse(self, baseMtcp: np.ndarray, lower: np.ndarray, upper: np.ndarray,
                 q_ref: np.ndarray, q7=None) -> np.ndarray:
-        """(k, 7) solutions within [lower, upper] for a (4, 4) TCP pose: for the given `q7` values,
-        or else for q_ref's q7 and then the `self.q7` grid, nearest q_ref's first."""
+        """(k, 7) solutions within [lower, upper] (rad) for a (4, 4) TCP pose: for the given `q7`
+        values, or else all that `solutions` yields."""
         if q7 is None:
-            q7 = [float(np.clip(q_ref[6], lower[6], upper[6]))] + \
-                self.q7[np.argsort(np.abs(self.q7 - q_ref[6]))].tolist()
-        rows = (baseMtcp @ self._tcpMflange)[:3].tolist()
-        lo, hi = np.asarray(lower, dtype=float).tolist(), np.asarray(upper, dtype=float).tolist()
+            found = list(self.solutions(baseMtcp, lower, upper, q_ref))
+            return np.vstack(found) if found else np.empty((0, 7))
+        rows, lo, hi = self._inputs(baseMtcp, lower, upper)
         solutions = []
         for t7 in q7:
             if lo[6] <= t7 <= hi[6]:
                 solutions.extend(self._solve(rows, float(t7), float(q_ref[0]), lo, hi))
         return np.array(solutions) if solutions else np.empty((0, 7))
+
+    def solutions(self, baseMtcp: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+                  q_ref: np.ndarray) -> Iterator[np.ndarray]:
+        """(k, 7) solutions within [lower, upper] (rad) for a (4, 4) TCP pose, lazily, a q7 at a time.
+
+        q7 is sampled only on the `q7_arcs`, where q4 exists: q_ref's q7 first if it lies on one,
+        then each arc's centres of ceil(width / `q7_step`) equal cells, nearest q_ref's q7 first;
+        then, `refinements` times, the arcs where no sample gave a solution (other joints' limits
+        leave them a narrow window) are sampled again at the centres of cells half as wide
+        (which interleave with all earlier samples)."""
+        rows, lo, hi = self._inputs(baseMtcp, lower, upper)
+        arcs, t_ref, q1_ref = self._arcs(rows, lo, hi), float(q_ref[6]), float(q_ref[0])
+        solved = [False] * len(arcs)
+        for k, (start, end) in enumerate(arcs):
+            if start <= t_ref <= end:
+                found = self._solve(rows, t_ref, q1_ref, lo, hi)
+                if found:
+                    solved[k] = True
+                    yield np.array(found)
+        for level in range(self.refinements + 1):
+            samples = []
+            for k, (start, end) in enumerate(arcs):
+                if level == 0 or not solved[k]:
+                    cells = max(1, math.ceil((end - start) / self.q7_step)) << level
+                    width = (end - start) / cells
+                    samples.extend((start + (j + 0.5) * width, k) for j in range(cells))
+            for t7, k in sorted(samples, key=lambda sample: abs(sample[0] - t_ref)):
+                found = self._solve(rows, t7, q1_ref, lo, hi)
+                if found:
+                    solved[k] = True
+                    yield np.array(found)
+
+    def q7_arcs(self, baseMtcp: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> list[tuple]:
+        """Disjoint intervals (start, end) of q7 within [lower[6], upper[6]], rad, increasing,
+        on which q4 exists within its limits for the (4, 4) TCP pose; none if out of reach."""
+        rows, lo, hi = self._inputs(baseMtcp, lower, upper)
+        return self._arcs(rows, lo, hi)
+
+    def _inputs(self, baseMtcp, lower, upper):
+        """The flange pose's top rows and the limits, as lists for the scalar maths."""
+        rows = (baseMtcp @ self._tcpMflange)[:3].tolist()
+        return (rows, np.asarray(lower, dtype=float).tolist(),
+                np.asarray(upper, dtype=float).tolist())
+
+    def _arcs(self, rows, lo: list, hi: list) -> list[tuple]:
+        """`q7_arcs`: with c = p7 − d7 z7 − d1 z0, ‖p6 − p2‖² = ‖c‖² + a7² − 2 a7 ρ cos(q7 + ψ),
+        where (ρ cos ψ, ρ sin ψ) are c's coordinates along the flange's x and y axes, and q4 is
+        an increasing function of that distance (the triangle at joint 4)."""
+        d1, d3, d5, d7, a4, a7, LL24, LL46, L24, L46, th_H46, th_342, th_46H = self._constants
+        (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz) = rows
+        c = (px - d7 * r02, py - d7 * r12, pz - d7 * r22 - d1)
+        cx, cy = c[0] * r00 + c[1] * r10 + c[2] * r20, c[0] * r01 + c[1] * r11 + c[2] * r21
+        # The angle at joint 4 of the triangle (p2, joint-4 offset, p6) is q4 + 2π − th_H46 − th_342.
+        offset = 2 * math.pi - th_H46 - th_342
+        low, high = max(0.0, lo[3] + offset), min(math.pi, hi[3] + offset)
+        if low > high:
+            return []
+        LL_min, LL_max = (LL24 + LL46 - 2 * L24 * L46 * math.cos(t) for t in (low, high))
+        A, B = _dot(c, c) + a7 * a7, 2 * a7 * math.hypot(cx, cy)
+        if B < 1e-12:   # the wrist axis passes through the shoulder: q7 does not move p6
+            return [(lo[6], hi[6])] if LL_min <= A <= LL_max else []
+        g_lo, g_hi = (A - LL_max) / B, (A - LL_min) / B   # the range of cos(q7 + ψ)
+        if g_lo > 1.0 or g_hi < -1.0:
+            return []
+        alpha, beta, psi = math.acos(min(g_hi, 1.0)), math.acos(max(g_lo, -1.0)), math.atan2(cy, cx)
+        pieces = sorted((max(lo[6], s + turn), min(hi[6], e + turn))
+                        for s, e in ((alpha - psi, beta - psi), (-beta - psi, -alpha - psi))
+                        for turn in (-4 * math.pi, -2 * math.pi, 0.0, 2 * math.pi, 4 * math.pi)
+                        if s + turn <= hi[6] and e + turn >= lo[6])
+        arcs = []
+        for start, end in pieces:
+            if arcs and start <= arcs[-1][1] + 1e-12:   # pieces meeting at cos(q7 + ψ) = ±1
+                arcs[-1] = (arcs[-1][0], max(arcs[-1][1], end))
+            else:
+                arcs.append((start, end))
+        return arcs
 
     @functools.cached_property
     def _tcpMflange(self) -> np.ndarray:
@@ -151,8 +236,7 @@ def _clip(x: float) -> float:
     return -1.0 if x < -1.0 else 1.0 if x > 1.0 else x
 
 
-def panda_kinematics(model: pin.Model, d, a, flange: str, tcp_frame: str,
-                     n_q7: int = 24) -> PandaKinematics:
+def panda_kinematics(model: pin.Model, d, a, flange: str, tcp_frame: str) -> PandaKinematics:
     """The Panda closed form for `model`, checked against Pinocchio at one configuration."""
     d, a = np.asarray(d, dtype=float), np.asarray(a, dtype=float)
     if d.shape != (4,) or a.shape != (2,) or model.nq < 7:
@@ -165,8 +249,7 @@ def panda_kinematics(model: pin.Model, d, a, flange: str, tcp_frame: str,
 
     q = np.array([0.3, -0.5, 0.4, -2.0, 0.6, 1.9, 0.7])
     flangeMtcp = _inv(pose(q, flange)) @ pose(q, tcp_frame)
-    lo, hi = model.lowerPositionLimit[6], model.upperPositionLimit[6]
-    kin = PandaKinematics(d, a, flangeMtcp, np.linspace(lo, hi, n_q7 + 2)[1:-1])
+    kin = PandaKinematics(d, a, flangeMtcp)
     Q = kin.inverse(pose(q, tcp_frame), model.lowerPositionLimit[:7], model.upperPositionLimit[:7], q)
     if len(Q) == 0 or np.abs(Q - q).max(axis=1).min() > 1e-6:
         raise RobotError("the Panda closed-form parameters do not match the URDF (checked at one q); "

@@ -132,17 +132,62 @@ def test_ur5_closed_form_gives_every_branch_and_the_original_q():
 
 def test_panda_closed_form_solutions_hit_the_target():
     r, rng = robot("panda"), np.random.default_rng(4)
-    hits = 0
     for _ in range(40):
         q = random_q(r, rng)
         target = r.tcp_pose(q)
         Q = r.closed_form.inverse(target, r.lower[:7], r.upper[:7], r.q_home[:7])
-        hits += len(Q) > 0
+        assert len(Q) > 0
         for s in Q:
             full = np.concatenate([s, r.q_home[7:]])
             assert np.abs(r.tcp_pose(full) - target).max() < 1e-7
             assert np.all(s >= r.lower[:7]) and np.all(s <= r.upper[:7])
-    assert hits >= 36  # q7 is sampled: a few targets have solutions only between samples
+
+
+def test_panda_q7_arcs_are_where_q4_exists():
+    # Off the arcs the closed form stops at q4 (no solution at any q7 there); the true q7 lies on one.
+    r, rng = robot("panda"), np.random.default_rng(6)
+    lower, upper, kin = r.lower[:7], r.upper[:7], r.closed_form
+    wide_lower, wide_upper = np.full(7, -10.0), np.full(7, 10.0)
+    wide_lower[[3, 6]], wide_upper[[3, 6]] = lower[[3, 6]], upper[[3, 6]]
+    dense = np.linspace(lower[6], upper[6], 2001)
+    for k in range(40):
+        q = random_q(r, rng)
+        if k % 2:
+            q[3] = rng.uniform(upper[3] - 0.5, upper[3])      # nearly stretched: short arcs
+        target = r.tcp_pose(q)
+        arcs = kin.q7_arcs(target, lower, upper)
+        assert any(start <= q[6] <= end for start, end in arcs)
+        ends = np.ravel(arcs)
+        assert np.all(np.diff(ends) > 0) and lower[6] <= ends[0] and ends[-1] <= upper[6]
+        off = [t for t in dense if not any(start - 1e-9 <= t <= end + 1e-9 for start, end in arcs)]
+        assert len(kin.inverse(target, wide_lower, wide_upper, q[:7], q7=off)) == 0
+    far = r.tcp_pose(r.q_home)
+    far[:3, 3] = [0.0, 0.0, 1.5]
+    assert kin.q7_arcs(far, lower, upper) == []
+
+
+@pytest.mark.parametrize("q", [
+    # Found by `python -m cell.reach.bench` (seed 0): a fixed q7 grid of 0.23 rad missed their
+    # 0.08–0.09 rad wide windows of q7, and the iteration stalled near the stretched elbow.
+    [0.398, 0.066, 0.656, -0.437, 0.024, 1.412, -1.411],
+    [0.183, -1.582, -0.552, -0.462, 0.062, 0.386, 0.367],
+])
+def test_panda_narrow_q7_windows_are_solved_exactly(q):
+    r = robot("panda")
+    target = r.tcp_pose(np.concatenate([q, r.q_home[7:]]))
+    res = ik.solve(r, target, seed=0, options=ik.IKOptions(time_budget=None, max_restarts=0))
+    assert res.success and res.iterations == 0          # a closed-form solution, no iteration
+
+
+def test_panda_nearly_stretched_arm_is_solved_by_the_closed_form():
+    # q4 near its upper limit (elbow almost straight) leaves q7 a short arc of solutions.
+    r, rng = robot("panda"), np.random.default_rng(12)
+    options = ik.IKOptions(time_budget=None, max_restarts=0)
+    for _ in range(100):
+        q = random_q(r, rng)
+        q[3] = rng.uniform(r.upper[3] - 0.5, r.upper[3])
+        res = ik.solve(r, r.tcp_pose(q), seed=0, options=options)
+        assert res.success and res.iterations == 0
 
 
 @pytest.mark.parametrize("name", NAMES)
