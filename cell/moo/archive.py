@@ -48,19 +48,21 @@ class ArchiveOptions:
             raise InputError(f"archive must be 'grid' or 'crowding', got {self.archive!r}")
 
     def make_archive(self, pop_size: int, rng: np.random.Generator) -> "GridArchive":
-        return GridArchive(self.archive_size or pop_size, self.n_div, self.inflation, rng, self.archive)
+        return GridArchive(self.archive_size or pop_size, self.n_div, self.inflation, rng, self.archive,
+                           self.pressure)
 
 
 class GridArchive:
     """Archive of non-dominated points (`X` (k, n_var), `F` (k, n_obj)) with a hypercube grid."""
 
     def __init__(self, capacity: int, n_div: int, inflation: float, rng: np.random.Generator,
-                 truncation: str = "grid"):
+                 truncation: str = "grid", pressure: float = 1.0):
         self.capacity, self.n_div, self.inflation, self.rng = int(capacity), int(n_div), float(inflation), rng
-        self.truncation = truncation
+        self.truncation, self.pressure = truncation, float(pressure)
         self.X = None
         self.F = None
         self._cells = None  # (k,) int hypercube index of each member, set by _grid
+        self._cum = None  # (k,) cumulative roulette weights of the members
 
     def __len__(self) -> int:
         return 0 if self.F is None else len(self.F)
@@ -84,14 +86,10 @@ class GridArchive:
             X, F = X[keep], F[keep]
         self.X, self.F = X, F
         self._cells = self._grid(F) if cells is None else cells
-        # occupied hypercubes, for the leaders' roulette: members sorted by cell, runs, weights
-        order = np.argsort(self._cells, kind="stable")
-        c = self._cells[order]
-        start = np.ones(len(c), dtype=bool)
-        start[1:] = c[1:] != c[:-1]
-        first = np.flatnonzero(start)
-        self._order, self._first = order, first
-        self._counts = np.diff(first, append=len(c))
+        # the leaders' roulette, per member: a cell's weight 1/count^pressure shared by its members
+        cells = _dense(self._cells)
+        count = np.bincount(cells)[cells]
+        self._cum = np.cumsum(count ** -(self.pressure + 1.0))
 
     def _grid(self, F: np.ndarray) -> np.ndarray:
         """(k,) int hypercube index of each row of F on the grid spanning F (inflated)."""
@@ -121,29 +119,28 @@ class GridArchive:
         ties are broken at random.
         """
         k = len(cells)
-        tie = self.rng.random(k)
-        order = np.lexsort((tie, cells))
+        cells = _dense(cells)
+        tie = self.rng.random((2, k))
+        order = np.argsort(cells + tie[0])  # by cell, in random order within each (ids < 2^16)
         c = cells[order]
-        start = np.ones(k, dtype=bool)
-        start[1:] = c[1:] != c[:-1]
-        first = np.flatnonzero(start)
-        gid = np.cumsum(start) - 1
-        counts = np.diff(np.append(first, k))
-        place = np.arange(k) - first[gid]
-        key = np.empty(k, dtype=np.int64)
-        key[order] = counts[gid] - place
-        removal = np.lexsort((self.rng.random(k), -key))
-        return np.sort(removal[excess:])
+        count = np.bincount(c)
+        start = np.cumsum(count) - count  # first place of each cell in `order`
+        key = count[c] - (np.arange(k) - start[c]) + tie[1]  # count − place, random among equals
+        keep = np.ones(k, dtype=bool)
+        keep[order[np.argpartition(key, k - excess)[k - excess:]]] = False
+        return np.flatnonzero(keep)
 
-    def leaders(self, size: int, pressure: float) -> np.ndarray:
-        """`size` archive indices drawn by roulette on hypercube density (sparser cells likelier)."""
-        counts = self._counts
-        cum = np.cumsum(counts ** -float(pressure))
-        u = self.rng.random((2, size))
-        pick = np.searchsorted(cum, u[0] * cum[-1], side="right")
-        np.minimum(pick, len(counts) - 1, out=pick)
-        within = (u[1] * counts[pick]).astype(np.int64)
-        return self._order[self._first[pick] + within]
+    def leaders(self, size: int) -> np.ndarray:
+        """`size` archive indices drawn by roulette on hypercube density (sparser cells likelier):
+        a cell with probability ∝ 1/count^pressure, then a member of it uniformly."""
+        cum = self._cum
+        pick = np.searchsorted(cum, self.rng.random(size) * cum[-1], side="right")
+        return np.minimum(pick, len(cum) - 1, out=pick)
+
+
+def _dense(cells: np.ndarray) -> np.ndarray:
+    """Hypercube indices as small non-negative ints (below 2^16), for `bincount`; order kept."""
+    return cells if cells.max() < 1 << 16 else np.unique(cells, return_inverse=True)[1].ravel()
 
 
 def _crowding_truncate(F: np.ndarray, excess: int, sorted_2d: bool = False) -> np.ndarray:

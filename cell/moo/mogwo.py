@@ -42,33 +42,38 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     X = xl + rng.random((n, d)) * (xu - xl)
     archive.update(X, problem.evaluate(X))
     T = max(n_iter - 1, 1)
+    raw = rng.bit_generator
     for t in range(1, n_iter):
         a = options.a_start - (options.a_start - options.a_end) * (t - 1) / T
-        lead = _three_leaders(archive, n, options.pressure, rng)
-        r = rng.random((2, 3, n, d), dtype=np.float32)  # coefficients only: single precision is plenty
-        A = (2.0 * a) * r[0] - a
+        lead = _three_leaders(archive, n)
+        # r1, r2 ~ U(0, 1) as 16-bit uniforms (u + 1/2) / 2^16, four per 64-bit draw: coefficients
+        # need no more resolution, and the draws are most of an iteration's cost otherwise
+        u = raw.random_raw(-(-6 * n * d // 4)).view(np.uint16)[: 6 * n * d].reshape(2, 3, n, d)
+        A = np.multiply(u[0], a / 32768.0, dtype=np.float32)
+        A += np.float32(a / 65536.0 - a)  # 2a·r1 − a
         Xl = archive.X[lead]  # (3, n, d)
-        D = Xl * (2.0 * r[1])  # C·X_leader, in double precision
+        D = np.multiply(u[1], 1.0 / 32768.0, dtype=np.float32)
+        D += np.float32(1.0 / 65536.0)  # C = 2·r2
+        D = D * Xl  # C·X_leader, in double precision
         D -= X
         np.abs(D, out=D)
         D *= A
         np.subtract(Xl, D, out=D)
-        X = D.sum(axis=0)
+        X = D[0] + D[1]
+        X += D[2]
         X *= 1.0 / 3.0
         np.minimum(np.maximum(X, xl, out=X), xu, out=X)
         archive.update(X, problem.evaluate(X))
     return archive.X, archive.F
 
 
-def _three_leaders(archive: GridArchive, n: int, pressure: float, rng) -> np.ndarray:
+def _three_leaders(archive: GridArchive, n: int) -> np.ndarray:
     """(3, n) archive indices: α, β, δ for each wolf, different from each other when possible."""
-    lead = archive.leaders(3 * n, pressure).reshape(3, n)
+    lead = archive.leaders(3 * n).reshape(3, n)
     if len(archive) >= 3:
         for _ in range(3):  # redraw clashes (the paper removes a chosen leader before the next draw)
-            clash = (lead[1] == lead[0]) | (lead[2] == lead[0]) | (lead[2] == lead[1])
-            if not clash.any():
+            clash = np.flatnonzero((lead[1] == lead[0]) | (lead[2] == lead[0]) | (lead[2] == lead[1]))
+            if not clash.size:
                 break
-            k = int(clash.sum())
-            redo = archive.leaders(2 * k, pressure).reshape(2, k)
-            lead[1, clash], lead[2, clash] = redo[0], redo[1]
+            lead[1:, clash] = archive.leaders(2 * clash.size).reshape(2, clash.size)
     return lead

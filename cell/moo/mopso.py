@@ -110,7 +110,7 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     coins = rng.random((len(steps), n)) < 0.5
 
     for i in range(len(steps)):
-        L = archive.X[archive.leaders(n, options.pressure)]
+        L = archive.X[archive.leaders(n)]
         if smpso:
             v *= inertia[i]
             v += cognitive[i] * (P - x)

@@ -7,6 +7,10 @@ of the pool by SBX crossover (probability `crossover`, index `eta_c`) and polyno
 next population is filled front by front (fast non-dominated sorting), the last front that fits
 only partly being cut by crowding distance.
 
+The variables are handled scaled to the unit cube, z = (x − xl) / (xu − xl) (the operators are
+affine-equivariant per variable, see `cell.moo.operators`), and the population is kept sorted by
+(front, crowding distance descending), so a tournament's winner is the lower index.
+
 The defaults are those of Deb's codes and pymoo (every member in a tournament, `selection=1`;
 per-variable mutation 1/n_var, at most 1/2, `mutation=None`; crossover 0.9, η_c = 15, η_m = 20).
 The article's settings are selection 50 % and mutation 1 %: `selection=0.5, mutation=0.01`.
@@ -20,7 +24,7 @@ import numpy as np
 
 from cell.errors import InputError
 from cell.moo.operators import polynomial_mutation, sbx
-from cell.moo.pareto import _non_dominated, _rank_finite, crowding_distance
+from cell.moo.pareto import _non_dominated, _rank_2d_sorted, _rank_finite, crowding_distance
 
 
 @dataclass(frozen=True)
@@ -58,9 +62,9 @@ class NSGA2Options:
 def _rank(F: np.ndarray, n_needed: int | None = None) -> np.ndarray:
     """Front index of each row, +inf rows after finite ones; with `n_needed`, fronts are peeled only
     until that many rows are ranked (the rest get a rank past the last one peeled)."""
-    finite = np.isfinite(F).all(axis=1)
-    if finite.all():
+    if np.isfinite(F.sum()):
         return _rank_finite(F, n_needed)
+    finite = np.isfinite(F).all(axis=1)
     rank = np.empty(len(F), dtype=np.int64)
     offset = 0
     if finite.any():
@@ -70,102 +74,109 @@ def _rank(F: np.ndarray, n_needed: int | None = None) -> np.ndarray:
     return rank
 
 
-def _survive(X, F, N):
-    """Keep N of the rows: whole fronts, the last one cut by crowding; returns X, F, rank, crowding."""
-    rank = _rank(F, N)
-    order = np.argsort(rank, kind="stable")
-    last = rank[order[N - 1]]
-    pool = rank <= last
-    cd = np.zeros(len(F))
-    G = F if np.isfinite(F.sum()) else np.where(np.isfinite(F), F, 0.0)
-    cd[pool] = _crowding_2d(G[pool], rank[pool]) if F.shape[1] == 2 else crowding_distance(G[pool], rank[pool])
-    keep = np.lexsort((-cd, rank))[:N]
-    return X[keep], F[keep], rank[keep], cd[keep]
+def _survive(Z, F, N):
+    """The N best rows of (Z, F), best first: whole fronts, the last one cut by crowding distance,
+    sorted by (front, crowding distance descending)."""
+    if F.shape[1] == 2 and np.isfinite(F.sum()):
+        order, rank = _rank_2d_sorted(F, N)  # rows by f1, so by f1 within each front too
+        last = np.partition(rank, N - 1)[N - 1]
+        pool = np.flatnonzero(rank <= last)
+        by_front = pool[np.argsort(rank[pool], kind="stable")]
+        pool, g = order[by_front], rank[by_front]
+        cd = _crowding_sorted_2d(F[pool], g)
+    else:
+        rank = _rank(F, N)
+        last = np.partition(rank, N - 1)[N - 1]
+        pool = np.flatnonzero(rank <= last)
+        G, g = F[pool], rank[pool]
+        if not np.isfinite(G.sum()):
+            G = np.where(np.isfinite(G), G, 0.0)
+        cd = crowding_distance(G, g)
+    key = g + 0.5 / (1.0 + cd)  # the front, then within [front, front + 1/2) falling with crowding
+    keep = pool[np.argsort(key, kind="stable")[:N]]
+    return Z[keep], F[keep]
 
 
-def _crowding_2d(F: np.ndarray, groups: np.ndarray) -> np.ndarray:
-    """`crowding_distance` for two objectives and groups that are fronts: one sort serves both
-    objectives, since along a front f2 falls as f1 rises."""
-    n = len(F)
-    order = np.lexsort((-F[:, 1], F[:, 0], groups))
-    S, g = F[order], groups[order]
-    edge = np.ones(n, dtype=bool)
-    edge[1:-1] = (g[2:] != g[1:-1]) | (g[:-2] != g[1:-1])
-    start = np.ones(n, dtype=bool)
-    start[1:] = g[1:] != g[:-1]
-    first = np.flatnonzero(start)
-    last = np.append(first[1:], n) - 1
-    gid = np.cumsum(start) - 1
-    span = np.abs(S[last] - S[first])[gid]
+def _crowding_sorted_2d(S: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """`crowding_distance` of two-objective rows S sorted by (front g, f1): one order serves both
+    objectives, since along a front f2 falls as f1 rises (equal f1 in a front means equal points)."""
+    n = len(S)
+    new = g[1:] != g[:-1]
+    edge = np.empty(n, dtype=bool)
+    edge[0] = edge[-1] = True
+    edge[1:-1] = new[1:] | new[:-1]
+    change = np.flatnonzero(new)
+    bounds = np.empty(change.size + 2, dtype=np.intp)  # first row of each front, then n
+    bounds[0], bounds[-1] = 0, n
+    np.add(change, 1, out=bounds[1:-1])
+    span = np.abs(S[bounds[1:] - 1] - S[bounds[:-1]])
     span[span <= 0] = np.inf  # an objective without range adds nothing
-    cd = np.zeros(n)
-    cd[1:-1] = (np.abs(S[2:] - S[:-2]) / span[1:-1]).sum(axis=1)
+    gap = np.abs(S[2:] - S[:-2])
+    gap /= span.take(np.cumsum(new[:-1]), axis=0)  # the span of each inner row's front
+    cd = np.empty(n)
+    np.add(gap[:, 0], gap[:, 1], out=cd[1:-1])
     cd[edge] = np.inf
-    out = np.empty(n)
-    out[order] = cd
-    return out
+    return cd
 
 
-def _tournament(rank, cd, size, rng):
-    """`size` winners of binary tournaments: lower rank, then larger crowding, then the first drawn.
+def _offspring(Z, n, reps, pool_size, pm, options, rng):
+    """n children (unit cube) of the population Z, sorted best first.
 
-    Contestants are drawn from concatenated random permutations, so every member takes part in the
-    same number of tournaments (give or take one).
+    The mating pool is `pool_size` winners of binary tournaments (the lower index wins);
+    contestants come from `reps` >= 2·pool_size / len(Z) random permutations of the population, so
+    every member takes part in the same number of tournaments (give or take one).
+    Random distinct pairs of the pool are crossed (SBX) and the children mutated (polynomial).
     """
-    n = len(rank)
-    reps = -(-2 * size // n)
-    ab = rng.permuted(np.broadcast_to(np.arange(n), (reps, n)), axis=1).ravel()[: 2 * size]
-    a, b = ab[:size], ab[size:]
-    a_wins = (rank[a] < rank[b]) | ((rank[a] == rank[b]) & (cd[a] >= cd[b]))
-    return np.where(a_wins, a, b)
-
-
-def _offspring(X, rank, cd, n, pool_size, pm, xl, xu, options, rng):
-    """n children: tournament pool, random distinct pairs from it, SBX, polynomial mutation."""
-    pool = _tournament(rank, cd, pool_size, rng)
+    ab = rng.random((reps, len(Z))).argsort(axis=1).ravel()
+    pool = np.minimum(ab[:pool_size], ab[pool_size: 2 * pool_size])
     n_pairs = (n + 1) // 2
-    i = rng.integers(0, pool_size, n_pairs)
-    j = (i + rng.integers(1, pool_size, n_pairs)) % pool_size  # another place in the pool
-    A, B = sbx(X[pool[i]], X[pool[j]], xl, xu, options.eta_c, options.crossover, options.crossover_var, rng)
-    Y = np.concatenate([A, B])[:n]
-    return polynomial_mutation(Y, xl, xu, options.eta_m, pm, rng)
+    r = rng.random((2, n_pairs))
+    i = (r[0] * pool_size).astype(np.intp)
+    j = i + 1 + (r[1] * (pool_size - 1)).astype(np.intp)  # another place in the pool
+    j %= pool_size
+    Y = sbx(Z[pool[i]], Z[pool[j]], options.eta_c, options.crossover, options.crossover_var, rng)
+    polynomial_mutation(Y, options.eta_m, pm, rng)
+    return Y[:n]
 
 
-def _unique_offspring(X, rank, cd, N, pool_size, pm, xl, xu, options, rng, extra):
+def _unique_offspring(Z, N, make, extra, weights):
     """N children none of which repeats a parent or another child (pymoo's duplicate elimination).
 
-    `extra` more are made at once and the first N distinct ones kept, so one batch usually does;
-    a short batch is topped up (at most 10 more batches, then duplicates are let through).
-    Returns the children and the fraction of duplicates in the first batch.
+    make(n) makes n children. `extra` more are made at once and the first N distinct ones kept, so
+    one batch usually does; a short batch is topped up (at most 10 more batches, then duplicates
+    are let through). Returns the children and the fraction of duplicates in the first batch.
     """
-    Y = _offspring(X, rank, cd, N + extra, pool_size, pm, xl, xu, options, rng)
-    dup = _duplicates(X, Y)
+    Y = make(N + extra)
+    dup = _duplicates(Z, Y, weights)
+    if not dup.any():
+        return Y[:N], 0.0
     good = Y[~dup]
     tries = 0
     while len(good) < N and tries < 10:
-        more = _offspring(X, rank, cd, 2 * (N - len(good)) + 2, pool_size, pm, xl, xu, options, rng)
-        Z = np.concatenate([good, more])
-        good = Z[~_duplicates(X, Z)]
+        more = np.concatenate([good, make(2 * (N - len(good)) + 2)])
+        good = more[~_duplicates(Z, more, weights)]
         tries += 1
     if len(good) < N:
         good = np.concatenate([good, Y[dup][: N - len(good)]])
     return good[:N], float(dup.mean())
 
 
-def _duplicates(X: np.ndarray, Y: np.ndarray) -> np.ndarray:
+def _duplicates(X: np.ndarray, Y: np.ndarray, weights: np.ndarray) -> np.ndarray:
     """Rows of Y equal to a row of X or to an earlier row of Y.
 
-    Rows are sorted by a fixed projection; equal rows have equal keys and so sit next to each other
-    (a run of equal keys with different rows in between could hide a copy: harmless).
+    Rows are sorted by their projection on `weights` ((n_var,), from `_weights`); equal rows have equal keys and so sit next to each other
+    (a run of equal keys with different rows in between could hide a copy: harmless). Only rows
+    whose key repeats are compared in full.
     """
     Z = np.concatenate([X, Y])
-    key = Z @ _weights(Z.shape[1])
+    key = Z @ weights
     order = np.argsort(key, kind="stable")  # stable: among equal rows, parents (earlier) first
-    S = Z[order]
-    same = np.zeros(len(Z), dtype=bool)
-    same[1:] = (S[1:] == S[:-1]).all(axis=1)
+    k = key[order]
+    same = np.flatnonzero(k[1:] == k[:-1])
     dup = np.zeros(len(Z), dtype=bool)
-    dup[order[same]] = True
+    if same.size:
+        a, b = order[same], order[same + 1]
+        dup[b[(Z[a] == Z[b]).all(axis=1)]] = True
     return dup[len(X):]
 
 
@@ -180,21 +191,37 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     non-dominated rows.
     """
     xl, xu = problem.xl, problem.xu
+    span = xu - xl
+    dead = np.flatnonzero(span <= 0)  # fixed variables: z = 0
     N, d = pop_size, problem.n_var
     pm = min(0.5, 1.0 / d) if options.mutation is None else options.mutation
     pool_size = max(2, int(round(options.selection * N)))
+    weights = _weights(d)
+    reps = -(-2 * pool_size // N)
 
-    X = xl + rng.random((N, d)) * (xu - xl)
-    F = problem.evaluate(X)
-    X, F, rank, cd = _survive(X, F, N)
+    def make(n):
+        Y = _offspring(Z, n, reps, pool_size, pm, options, rng)
+        if dead.size:
+            Y[:, dead] = 0.0
+        return Y
+
+    def decode(Z):
+        X = Z * span
+        X += xl
+        return np.minimum(X, xu, out=X)  # xl + 1·(xu − xl) may round past xu
+
+    Z = rng.random((N, d))
+    Z[:, dead] = 0.0
+    F = problem.evaluate(decode(Z))
+    Z, F = _survive(Z, F, N)
     extra = N // 4
     for _ in range(1, n_iter):
         if options.eliminate_duplicates:
-            Y, rate = _unique_offspring(X, rank, cd, N, pool_size, pm, xl, xu, options, rng, extra)
+            Y, rate = _unique_offspring(Z, N, make, extra, weights)
             extra = max(N // 10, int(2.5 * rate * N) + 2)  # oversample by the duplicate rate just seen
         else:
-            Y = _offspring(X, rank, cd, N, pool_size, pm, xl, xu, options, rng)
-        FY = problem.evaluate(Y)
-        X, F, rank, cd = _survive(np.concatenate([X, Y]), np.concatenate([F, FY]), N)
+            Y = make(N)
+        FY = problem.evaluate(decode(Y))
+        Z, F = _survive(np.concatenate([Z, Y]), np.concatenate([F, FY]), N)
     keep = _non_dominated(F)
-    return X[keep], F[keep]
+    return decode(Z[keep]), F[keep]

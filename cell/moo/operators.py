@@ -1,7 +1,9 @@
-"""Variation operators on real vectors within bounds: SBX crossover and polynomial mutation.
+"""Variation operators on real vectors in the unit cube: SBX crossover and polynomial mutation.
 
 Both are Deb's bounded forms (Deb & Agrawal 1995; Deb & Goyal 1996), as in the NSGA-II codes of
-Deb's laboratory and pymoo, vectorised over all pairs / individuals at once.
+Deb's laboratory and pymoo, vectorised over all pairs / individuals at once. They work on
+variables scaled to [0, 1] (z = (x − xl) / (xu − xl)): both are affine-equivariant per variable,
+so this is the bounded form for any box, and no bound has to be gathered per entry.
 """
 
 from __future__ import annotations
@@ -9,97 +11,89 @@ from __future__ import annotations
 import numpy as np
 
 
-def _power(x: np.ndarray, p: float) -> np.ndarray:
-    """x ** p, by repeated squaring when p is a small whole number (η + 1 usually is): a few
-    multiplications instead of a transcendental `pow` per element."""
-    if p == int(p) and 1 <= p <= 64:
-        p = int(p)
-        result, base = None, x
-        while p:
-            if p & 1:
-                result = base if result is None else result * base
-            p >>= 1
-            if p:
-                base = base * base
-        return result
-    return x**p
+def sbx(A: np.ndarray, B: np.ndarray, eta: float, prob: float, prob_var: float,
+        rng: np.random.Generator) -> np.ndarray:
+    """Simulated binary crossover of parent pairs (A[i], B[i]) in the unit cube.
 
-
-def _root(x: np.ndarray, p: float) -> np.ndarray:
-    """x ** (1/p), by repeated square roots when p is a power of two (η_c = 15 gives 16)."""
-    if p == int(p) and p >= 1 and (int(p) & (int(p) - 1)) == 0:
-        for _ in range(int(p).bit_length() - 1):
-            x = np.sqrt(x)
-        return x
-    return x ** (1.0 / p)
-
-
-def sbx(A: np.ndarray, B: np.ndarray, xl, xu, eta: float, prob: float, prob_var: float,
-        rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-    """Simulated binary crossover of parent pairs (A[i], B[i]); returns two (n, n_var) children.
-
-    Each pair is crossed with probability `prob`, each variable of a crossed pair with `prob_var`
-    (and only where the parents differ); the spread factor has distribution index `eta` and is
-    bounded so the children stay within [xl, xu]; the two children swap each variable with
-    probability 1/2.
+    A, B : (n, n_var) float in [0, 1], C-contiguous. Returns (2n, n_var): the first children in
+    rows 0..n−1, the second in rows n..2n−1. Each pair is crossed with probability `prob`, each
+    variable of a crossed pair with `prob_var`; the spread factor has distribution index `eta` and
+    is bounded so the children stay in [0, 1] (equal parents give equal children); the two children
+    swap each crossed variable with probability 1/2.
     """
     n, d = A.shape
-    do = (rng.random((n, 1)) < prob) & (rng.random((n, d), dtype=np.float32) < prob_var)
-    do &= np.abs(A - B) > 1e-14
-    C1, C2 = A.copy(), B.copy()
-    rows, cols = np.nonzero(do)
-    k = rows.size
+    R = rng.random((n, d), dtype=np.float32)
+    do = R < prob_var
+    do &= rng.random((n, 1)) < prob
+    flat = np.flatnonzero(do)
+    C = np.concatenate([A, B])
+    k = flat.size
     if k == 0:
-        return C1, C2
-    a, b = A[rows, cols], B[rows, cols]
-    lo, hi = xl[cols], xu[cols]
-    u, w = rng.random((2, k))
+        return C
+    swap = R.take(flat) < 0.5 * prob_var  # R is uniform on [0, prob_var) where `do` holds
+    u = rng.random(k)
+    a, b = A.take(flat), B.take(flat)
     y1, y2 = np.minimum(a, b), np.maximum(a, b)
     diff = y2 - y1
+    # 1/β of each child, β = 1 + 2·(distance to its bound)/diff (`safe`: no 0/0 for equal parents)
+    safe = np.maximum(diff, 1e-300)
+    r = np.empty((2, k))
+    np.multiply(y1, 2.0, out=r[0])
+    np.subtract(1.0, y2, out=r[1])
+    r[1] *= 2.0
+    r += safe
+    np.divide(safe, r, out=r)
     e = eta + 1.0
-
-    def betaq(beta):
-        alpha = 2.0 - 1.0 / _power(beta, e)
-        ua = u * alpha
-        return _root(np.where(u <= 1.0 / alpha, ua, 1.0 / (2.0 - ua)), e)
-
+    t = 2.0 - r**e  # α
+    t *= u
+    np.divide(1.0, 2.0 - t, out=t, where=t > 1.0)
+    betaq = t ** (1.0 / e)
+    betaq *= 0.5 * diff
     mid = 0.5 * (y1 + y2)
-    half = 0.5 * diff
-    c1 = np.minimum(np.maximum(mid - betaq(1.0 + 2.0 * (y1 - lo) / diff) * half, lo), hi)
-    c2 = np.minimum(np.maximum(mid + betaq(1.0 + 2.0 * (hi - y2) / diff) * half, lo), hi)
-    swap = w < 0.5
-    C1[rows, cols] = np.where(swap, c2, c1)
-    C2[rows, cols] = np.where(swap, c1, c2)
-    return C1, C2
+    betaq[0] -= mid
+    np.negative(betaq[0], out=betaq[0])  # mid − β_q·diff/2
+    betaq[1] += mid  # mid + β_q·diff/2
+    c = np.minimum(np.maximum(betaq, 0.0, out=betaq), 1.0, out=betaq)
+    # a swapped variable sends the lower child to the second row: move destinations, not values
+    shift = swap * (n * d)
+    Cf = C.reshape(-1)
+    Cf[flat + shift] = c[0]
+    flat += n * d
+    flat -= shift
+    Cf[flat] = c[1]
+    return C
 
 
-def polynomial_mutation(X: np.ndarray, xl, xu, eta: float, prob_var: float,
-                        rng: np.random.Generator) -> np.ndarray:
-    """Polynomial mutation: each variable mutated with probability `prob_var`, index `eta`, bounded.
+def polynomial_mutation(Y: np.ndarray, eta: float, prob_var: float, rng: np.random.Generator) -> None:
+    """Polynomial mutation in place on Y, (n, n_var) float in [0, 1], C-contiguous.
 
-    The mutated entries are drawn as a Binomial(n·n_var, prob_var) number of uniform positions
-    (a position drawn twice is mutated once), which costs O(mutations) rather than O(n·n_var).
-    Returns a new array (X is not changed).
+    Each variable is mutated with probability `prob_var`, index `eta`, bounded to [0, 1]. The
+    mutated entries are drawn as a Binomial(n·n_var, prob_var) number of uniform positions (a
+    position drawn twice is mutated once), which costs O(mutations) rather than O(n·n_var).
     """
-    n, d = X.shape
-    Y = X.copy()
-    k = rng.binomial(n * d, prob_var) if prob_var < 1.0 else n * d
-    if k == 0:
-        return Y
-    flat = rng.integers(0, n * d, k) if prob_var < 1.0 else np.arange(n * d)
-    rows, cols = np.divmod(flat, d)
-    lo, hi = xl[cols], xu[cols]
-    span = hi - lo
-    live = span > 0
-    if not live.all():
-        rows, cols, lo, hi, span = rows[live], cols[live], lo[live], hi[live], span[live]
-    x = X[rows, cols]
-    u = rng.random(rows.size)
+    size = Y.size
+    if prob_var < 1.0:
+        k = rng.binomial(size, prob_var)
+        if k == 0:
+            return
+        R = rng.random((2, k))
+        flat = (R[0] * size).astype(np.intp)
+        np.minimum(flat, size - 1, out=flat)
+        u = R[1]
+    else:
+        flat = np.arange(size)
+        u = rng.random(size)
+    x = Y.take(flat)
     low = u < 0.5
     p = eta + 1.0
-    xy = np.where(low, hi - x, x - lo) / span  # 1 - delta1, 1 - delta2
-    xyp = _power(xy, p)
-    val = np.where(low, 2.0 * u + (1.0 - 2.0 * u) * xyp, 2.0 * (1.0 - u) + 2.0 * (u - 0.5) * xyp)
-    vp = val ** (1.0 / p)
-    Y[rows, cols] = np.minimum(np.maximum(x + np.where(low, vp - 1.0, 1.0 - vp) * span, lo), hi)
-    return Y
+    xy = np.where(low, 1.0 - x, x)  # 1 − δ1 below, 1 − δ2 above
+    s = np.abs(1.0 - 2.0 * u)
+    s = 1.0 - s  # 2u below, 2(1 − u) above
+    val = xy**p
+    val *= 1.0 - s
+    val += s
+    step = val ** (1.0 / p)
+    step -= 1.0
+    np.negative(step, out=step, where=~low)
+    step += x
+    Y.reshape(-1)[flat] = np.minimum(np.maximum(step, 0.0, out=step), 1.0, out=step)

@@ -110,14 +110,26 @@ def _non_dominated(F: np.ndarray) -> np.ndarray:
 
 def _rank_2d(F: np.ndarray, n_needed: int | None = None) -> np.ndarray:
     """Fronts of a finite two-objective F by peeling one sorted copy (no re-sorting per front)."""
-    n = len(F)
-    order = np.lexsort((F[:, 1], F[:, 0]))
-    S = F[order]
-    first = np.ones(n, dtype=bool)
-    first[1:] = (S[1:, 0] != S[:-1, 0]) | (S[1:, 1] != S[:-1, 1])
-    group = np.cumsum(first) - 1  # identical rows share a rank
-    f2 = S[first, 1]
-    counts = np.bincount(group)
+    order, rank_sorted = _rank_2d_sorted(F, n_needed)
+    rank = np.empty(len(F), dtype=np.int64)
+    rank[order] = rank_sorted
+    return rank
+
+
+def _rank_2d_sorted(F: np.ndarray, n_needed: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """`_rank_2d` in sorted form: `order` sorting F by (f1, f2), and the rank of each row of F[order]."""
+    f1, f2 = F[:, 0], F[:, 1]
+    order = np.lexsort((f2, f1))
+    f1, f2 = f1.take(order), f2.take(order)
+    first = np.empty(len(F), dtype=bool)
+    first[0] = True
+    np.not_equal(f1[1:], f1[:-1], out=first[1:])
+    first[1:] |= f2[1:] != f2[:-1]
+    unique = bool(first.all())
+    group = None if unique else np.cumsum(first) - 1  # identical rows share a rank
+    if not unique:
+        f2 = f2[first]
+    counts = None if unique else np.bincount(group)
     rank_u = np.empty(len(f2), dtype=np.int64)
     remaining = np.arange(len(f2))
     k, done = 0, 0
@@ -126,19 +138,17 @@ def _rank_2d(F: np.ndarray, n_needed: int | None = None) -> np.ndarray:
             rank_u[remaining] = k
             break
         g = f2[remaining]
-        prev = np.empty(len(g))
-        prev[0] = np.inf
-        np.minimum.accumulate(g[:-1], out=prev[1:])
-        nd = g < prev
+        low = np.minimum.accumulate(g)
+        nd = np.empty(len(g), dtype=bool)
         nd[0] = True
-        rank_u[remaining[nd]] = k
+        np.less(g[1:], low[:-1], out=nd[1:])
+        front = remaining[nd]
+        rank_u[front] = k
         if n_needed is not None:
-            done += int(counts[remaining[nd]].sum())
+            done += len(front) if unique else int(counts[front].sum())
         remaining = remaining[~nd]
         k += 1
-    rank = np.empty(n, dtype=np.int64)
-    rank[order] = rank_u[group]
-    return rank
+    return order, (rank_u if unique else rank_u[group])
 
 
 def _rank_finite(F: np.ndarray, n_needed: int | None = None) -> np.ndarray:
