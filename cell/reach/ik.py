@@ -127,22 +127,23 @@ def _search(robot, target, q0, seed, options, distinct):
         starts = _starts(robot, work, target, q0, seed, options)
     start = time.thread_time()
     for q, is_restart in starts:
-        if is_restart:
-            if restarts >= options.max_restarts:
-                break
-            restarts += 1
-        result, iterations = work.attempt(target_inv, q, options)
-        total_iterations += iterations
-        if result.success and not any(abs(result.q - f).max() < options.branch_distance
-                                      for f in found):
-            found.append(result.q)
-            yield IKResult(True, result.q, result.position_error, result.rotation_error,
-                           total_iterations, restarts)
-            if not distinct:
-                return
-            start, total_iterations = time.thread_time(), 0
-        elif best is None or _cost(result) < _cost(best):
-            best = result
+        if q is not None:  # None: a closed-form sample without a solution, only the budget to check
+            if is_restart:
+                if restarts >= options.max_restarts:
+                    break
+                restarts += 1
+            result, iterations = work.attempt(target_inv, q, options)
+            total_iterations += iterations
+            if result.success and not any(abs(result.q - f).max() < options.branch_distance
+                                          for f in found):
+                found.append(result.q)
+                yield IKResult(True, result.q, result.position_error, result.rotation_error,
+                               total_iterations, restarts)
+                if not distinct:
+                    return
+                start, total_iterations = time.thread_time(), 0
+            elif best is None or _cost(result) < _cost(best):
+                best = result
         if options.time_budget is not None and time.thread_time() - start > options.time_budget:
             break
     if not distinct:
@@ -154,7 +155,8 @@ def _search(robot, target, q0, seed, options, distinct):
 
 
 def _starts(robot, work, target, q0, seed, options):
-    """Starting configurations, best first, each with whether it counts as a restart.
+    """Starting configurations, best first, each with whether it counts as a restart (or None,
+    False after a Panda q7 sample without a solution, so that the caller can keep to its budget).
 
     With a complete closed form (UR): its solutions within the limits, nearest q0 (or home) first,
     and nothing else (none means out of reach). Otherwise q_ref = q0, or the seed library's entry
@@ -187,6 +189,8 @@ def _starts(robot, work, target, q0, seed, options):
     if closed is not None:
         # Panda: the exact solutions over q7 (q_ref's first), each set nearest q_ref first.
         for Q in closed.solutions(target.homogeneous, work.lower, work.upper, q_ref[:n]):
+            if len(Q) == 0:
+                yield None, False
             yield from ranked(Q, q_ref)
     yield q_ref, False
     rng, order = None, work.nearest(d)[0 if q0 is not None else 1:]

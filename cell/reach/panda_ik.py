@@ -31,6 +31,8 @@ from cell.errors import RobotError
 
 #: Below this |sin| of the shoulder elevation q2 the shoulder is singular: q1 is kept from q_ref.
 SINGULAR = 1e-3
+_NONE = np.empty((0, 7))
+_NONE.flags.writeable = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,8 +54,7 @@ class PandaKinematics:
         """(k, 7) solutions within [lower, upper] (rad) for a (4, 4) TCP pose: for the given `q7`
         values, or else all that `solutions` yields."""
         if q7 is None:
-            found = list(self.solutions(baseMtcp, lower, upper, q_ref))
-            return np.vstack(found) if found else np.empty((0, 7))
+            return np.vstack([_NONE, *self.solutions(baseMtcp, lower, upper, q_ref)])
         rows, lo, hi = self._inputs(baseMtcp, lower, upper)
         solutions = []
         for t7 in q7:
@@ -69,16 +70,16 @@ class PandaKinematics:
         then each arc's centres of ceil(width / `q7_step`) equal cells, nearest q_ref's q7 first;
         then, `refinements` times, the arcs where no sample gave a solution (other joints' limits
         leave them a narrow window) are sampled again at the centres of cells half as wide
-        (which interleave with all earlier samples)."""
+        (which interleave with all earlier samples). A sample without a solution yields a (0, 7)
+        array, so that a caller can stop between samples."""
         rows, lo, hi = self._inputs(baseMtcp, lower, upper)
         arcs, t_ref, q1_ref = self._arcs(rows, lo, hi), float(q_ref[6]), float(q_ref[0])
         solved = [False] * len(arcs)
         for k, (start, end) in enumerate(arcs):
             if start <= t_ref <= end:
                 found = self._solve(rows, t_ref, q1_ref, lo, hi)
-                if found:
-                    solved[k] = True
-                    yield np.array(found)
+                solved[k] = bool(found)
+                yield np.array(found) if found else _NONE
         for level in range(self.refinements + 1):
             samples = []
             for k, (start, end) in enumerate(arcs):
@@ -88,9 +89,8 @@ class PandaKinematics:
                     samples.extend((start + (j + 0.5) * width, k) for j in range(cells))
             for t7, k in sorted(samples, key=lambda sample: abs(sample[0] - t_ref)):
                 found = self._solve(rows, t7, q1_ref, lo, hi)
-                if found:
-                    solved[k] = True
-                    yield np.array(found)
+                solved[k] = solved[k] or bool(found)
+                yield np.array(found) if found else _NONE
 
     def q7_arcs(self, baseMtcp: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> list[tuple]:
         """Disjoint intervals (start, end) of q7 within [lower[6], upper[6]], rad, increasing,
