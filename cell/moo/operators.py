@@ -46,7 +46,12 @@ def sbx(A: np.ndarray, B: np.ndarray, eta: float, prob: float, prob_var: float,
     e = eta + 1.0
     t = 2.0 - r**e  # α
     t *= u
-    np.divide(1.0, 2.0 - t, out=t, where=t > 1.0)
+    # β_q^e: α·u up to 1, 1 / (2 − α·u) above (as min(α·u, 1) · max(1, 1 / (2 − α·u)): no masks)
+    q = np.subtract(2.0, t)
+    np.divide(1.0, q, out=q)
+    np.maximum(q, 1.0, out=q)
+    np.minimum(t, 1.0, out=t)
+    t *= q
     betaq = t ** (1.0 / e)
     betaq *= 0.5 * diff
     mid = 0.5 * (y1 + y2)
@@ -94,6 +99,6 @@ def polynomial_mutation(Y: np.ndarray, eta: float, prob_var: float, rng: np.rand
     val += s
     step = val ** (1.0 / p)
     step -= 1.0
-    np.negative(step, out=step, where=~low)
+    step *= np.where(low, 1.0, -1.0)  # vp − 1 below, 1 − vp above
     step += x
     Y.reshape(-1)[flat] = np.minimum(np.maximum(step, 0.0, out=step), 1.0, out=step)
