@@ -24,7 +24,7 @@ from cell.reach import ik
 from cell.reach.frames import grasp_frames
 
 #: IK settings of the reach stage: no time budget, so the outcome depends on the seed alone, and
-#: no random restarts: the closed-form starts (all UR branches; the Panda over a q7 grid) and the
+#: no random restarts: the closed-form starts (all UR branches; the Panda over its q7 arcs) and the
 #: seed library find a reachable pose's solutions, and an unreachable pose costs ~1.5 ms, not ~13.
 IK_OPTIONS = ik.IKOptions(time_budget=None, max_restarts=0)
 

@@ -35,7 +35,8 @@ import pinocchio as pin
 from scipy.linalg.lapack import dposv
 
 from cell.errors import InputError
-from cell.reach.robots import Robot, as_rigid
+from cell.pose import as_rigid
+from cell.reach.robots import Robot
 
 
 @dataclass(frozen=True)
