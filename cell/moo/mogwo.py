@@ -2,7 +2,7 @@
 
 The pack keeps an external archive (`GridArchive`, as MOPSO's). Each iteration every wolf draws
 its α, β and δ leaders from the archive by roulette on hypercube density (three different members
-when the archive has three), and moves to the mean of
+when the archive has three: a leader drawn is left out of the next draws), and moves to the mean of
 
     X_k = X_leader_k − A_k · |C_k · X_leader_k − X|,   A = 2a·r1 − a,   C = 2·r2,   r1, r2 ~ U(0, 1),
 
@@ -67,13 +67,20 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     return archive.X, archive.F
 
 
-def _three_leaders(archive: GridArchive, n: int) -> np.ndarray:
-    """(3, n) archive indices: α, β, δ for each wolf, different from each other when possible."""
-    lead = archive.leaders(3 * n).reshape(3, n)
-    if len(archive) >= 3:
-        for _ in range(3):  # redraw clashes (the paper removes a chosen leader before the next draw)
-            clash = np.flatnonzero((lead[1] == lead[0]) | (lead[2] == lead[0]) | (lead[2] == lead[1]))
-            if not clash.size:
-                break
-            lead[1:, clash] = archive.leaders(2 * clash.size).reshape(2, clash.size)
-    return lead
+def _three_leaders(archive: GridArchive, n: int, draws: int = 6) -> np.ndarray:
+    """(3, n) archive indices: α, β, δ for each wolf, different from each other when possible.
+
+    As the paper (a chosen leader is left out of the next draw), by rejection: each wolf draws
+    `draws` roulette picks; α is the first, β the first other than α, δ the first other than both
+    (should the picks hold fewer than three members, the last ones repeat).
+    """
+    c = archive.leaders(draws * n).reshape(draws, n)
+    if len(archive) < 3:
+        return c[:3]
+    wolf = np.arange(n)
+    alpha = c[0]
+    other = c[1:] != alpha
+    beta = c[other.argmax(axis=0) + 1, wolf]
+    other &= c[1:] != beta
+    delta = c[other.argmax(axis=0) + 1, wolf]
+    return np.stack([alpha, beta, delta])
