@@ -158,7 +158,7 @@ def _unique_offspring(Z, N, make, extra, weights):
         tries += 1
     if len(good) < N:
         good = np.concatenate([good, Y[dup][: N - len(good)]])
-    return good[:N], float(dup.mean())
+    return good[:N], np.count_nonzero(dup) / len(dup)
 
 
 def _duplicates(X: np.ndarray, Y: np.ndarray, weights: np.ndarray) -> np.ndarray:
