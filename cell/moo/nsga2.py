@@ -164,9 +164,9 @@ def _unique_offspring(Z, N, make, extra, weights):
 def _duplicates(X: np.ndarray, Y: np.ndarray, weights: np.ndarray) -> np.ndarray:
     """Rows of Y equal to a row of X or to an earlier row of Y.
 
-    Rows are sorted by their projection on `weights` ((n_var,), from `_weights`); equal rows have equal keys and so sit next to each other
-    (a run of equal keys with different rows in between could hide a copy: harmless). Only rows
-    whose key repeats are compared in full.
+    Rows are sorted by their projection on `weights` ((n_var,), from `_weights`); equal rows have
+    equal keys and so sit next to each other (a run of equal keys with different rows in between
+    could hide a copy: harmless). Only rows whose key repeats are compared in full.
     """
     Z = np.concatenate([X, Y])
     key = Z @ weights
