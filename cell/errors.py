@@ -54,12 +54,6 @@ class FrameNotFound(RobotError):
         super().__init__(f"frame {name!r} not in the model; available: {', '.join(self.available)}")
 
 
-class NotWithinLimits(InputError):
-    def __init__(self, joint: str, value: float, lower: float, upper: float):
-        self.joint, self.value, self.lower, self.upper = joint, value, lower, upper
-        super().__init__(f"joint {joint!r} = {value:.4g} rad outside its limits [{lower:.4g}, {upper:.4g}]")
-
-
 # --- scenarios and the plan (cell.plan) -----------------------------------------------------------
 class ScenarioError(InputError):
     """A scenario (file or object) has a missing, misspelt or invalid entry; the message says which."""

@@ -196,11 +196,9 @@ class Browser:
                       env=dict(os.environ, XDG_CONFIG_HOME=self._profile, XDG_CACHE_HOME=self._profile))
         self._procs["browser"] = proc
         self._drain("browser", proc)
-        started = time.monotonic()
         self.vis.window.wait(self.timeout, f"{self.executable} did not connect to the meshcat page "
                                            f"{self.vis.url()} within {self.timeout:g} s (raise `timeout` "
                                            f"on a slow machine)")
-        self.connect_time = time.monotonic() - started
 
     def _page_size(self) -> tuple[int, int]:
         with Image.open(io.BytesIO(self.vis.window.get_image(self.timeout))) as image:
