@@ -14,6 +14,9 @@ TOML format (every key is checked: a missing or misspelt key is a `ScenarioError
     source = "table"                     # built-in object name, or a mesh file (relative to this file)
     mass = 18.0                          # kg; optional for built-ins
     scale = 1.0                          # optional: mesh units → metres (0.001 for a mesh in mm)
+    convex_hull = false                  # optional: use the mesh's convex hull (non-watertight meshes)
+    com = [0.0, 0.0, 0.3]                # optional with inertia: m, object frame, after scaling
+    inertia = [[1.2, 0, 0], [0, 2.1, 0], [0, 0, 2.9]]   # kg·m² about com, object axes
     position = [0.0, 0.0, 0.05]          # object frame origin in the world, m
     rpy = [0.0, 0.0, 0.0]                # optional, rad
 
@@ -152,7 +155,8 @@ def load_scenario(source) -> Scenario:
 
 _TOP = {"name": False, "description": False, "object": True, "hands": True, "robot": True,
         "obstacles": False, "planner": False, "reach": False}
-_OBJECT = {"source": True, "mass": False, "scale": False, "position": True, "rpy": False}
+_OBJECT = {"source": True, "mass": False, "scale": False, "position": True, "rpy": False,
+           "convex_hull": False, "com": False, "inertia": False}
 _HANDS = {"left": True, "right": True, "toward_person": False}
 _ROBOT = {"name": True, "position": True, "rpy": False}
 _OBSTACLE = {"name": True, "size": True, "position": True, "rpy": False}
@@ -208,7 +212,9 @@ def scenario_from_dict(data: dict, *, name: str = "scenario", base_dir: Path | N
         source = str((base_dir / source).resolve())
     oMobj = pose_from_xyz_rpy(_vector(obj["position"], 3, f"{where} [object].position"),
                               _vector(obj.get("rpy", (0, 0, 0)), 3, f"{where} [object].rpy"))
-    grasp_object = load_object(source, mass=obj.get("mass"), scale=obj.get("scale", 1.0), pose=oMobj)
+    grasp_object = load_object(source, mass=obj.get("mass"), scale=obj.get("scale", 1.0), pose=oMobj,
+                               com=obj.get("com"), inertia=obj.get("inertia"),
+                               convex_hull=bool(obj.get("convex_hull", False)))
 
     hands = data["hands"]
     _check_keys(hands, _HANDS, f"{where} [hands]")

@@ -92,3 +92,23 @@ def test_mesh_source_is_relative_to_the_scenario_file(tmp_path):
     s = load_scenario(write(tmp_path, text))
     assert s.object.mass == 4.0
     np.testing.assert_allclose(s.object.com, [0.0, 0.0, 0.8], atol=1e-9)
+
+
+def test_open_mesh_needs_its_mass_properties_or_hull_and_the_file_can_give_them(tmp_path):
+    import trimesh
+
+    from cell.errors import MeshError
+
+    box = trimesh.creation.box([0.6, 0.4, 0.3])
+    trimesh.Trimesh(box.vertices, box.faces[:-2]).export(tmp_path / "open.stl")  # one face missing
+    base = TABLE.replace('source = "table"', 'source = "open.stl"\nmass = 4.0').replace(
+        "position = [0.0, 0.0, 0.05]", "position = [0.0, 0.0, 0.8]").replace(
+        "[-0.60, 0.25, 0.785]", "[-0.30, 0.1, 0.8]").replace("[-0.60, -0.25, 0.785]", "[-0.30, -0.1, 0.8]")
+    with pytest.raises(MeshError, match="not watertight"):
+        load_scenario(write(tmp_path, base))
+    hull = load_scenario(write(tmp_path, base.replace("mass = 4.0", "mass = 4.0\nconvex_hull = true")))
+    np.testing.assert_allclose(hull.object.com, [0.0, 0.0, 0.8], atol=1e-9)
+    given = load_scenario(write(tmp_path, base.replace(
+        "mass = 4.0", "mass = 4.0\ncom = [0.0, 0.0, 0.1]\ninertia = [[0.1, 0, 0], [0, 0.2, 0], [0, 0, 0.3]]")))
+    np.testing.assert_allclose(given.object.com, [0.0, 0.0, 0.9], atol=1e-9)
+    np.testing.assert_allclose(np.diag(given.object.inertia), [0.1, 0.2, 0.3])
