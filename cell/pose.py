@@ -43,6 +43,16 @@ def as_rigid(M, what: str, error: type[Exception] = InputError) -> np.ndarray:
     return M
 
 
+def rigid_inverse(M: np.ndarray) -> np.ndarray:
+    """Inverse of rigid transforms (..., 4, 4): bMa from aMb, without a general matrix inverse."""
+    R = np.swapaxes(M[..., :3, :3], -1, -2)
+    out = np.zeros_like(M)
+    out[..., :3, :3] = R
+    out[..., :3, 3] = -(R @ M[..., :3, 3, None])[..., 0]
+    out[..., 3, 3] = 1.0
+    return out
+
+
 def pose_from_xyz_rpy(position, rpy=(0.0, 0.0, 0.0)) -> np.ndarray:
     """(4, 4) rigid transform from a position (m) and roll-pitch-yaw (rad), R = Rz(y) Ry(p) Rx(r)."""
     r, p, y = (float(a) for a in rpy)

@@ -5,7 +5,7 @@ import pinocchio as pin
 import pytest
 
 from cell.errors import InputError
-from cell.pose import as_rigid, pose_from_xyz_rpy
+from cell.pose import as_rigid, pose_from_xyz_rpy, rigid_inverse
 
 
 def test_pose_from_rpy_is_rz_ry_rx():
@@ -35,3 +35,11 @@ def test_as_rigid_names_the_argument_and_the_fault(M, fault):
     with pytest.raises(InputError) as err:
         as_rigid(M, "oMthing")
     assert str(err.value).startswith("oMthing: ") and fault in str(err.value)
+
+
+def test_rigid_inverse_undoes_a_pose_for_a_stack_of_them():
+    rng = np.random.default_rng(0)
+    M = np.stack([pin.SE3.Random().homogeneous for _ in range(5)]).reshape(5, 4, 4)
+    M[:, :3, 3] = rng.uniform(-1, 1, (5, 3))
+    np.testing.assert_allclose(rigid_inverse(M) @ M, np.broadcast_to(np.eye(4), M.shape), atol=1e-12)
+    np.testing.assert_allclose(rigid_inverse(M[0]), np.linalg.inv(M[0]), atol=1e-12)

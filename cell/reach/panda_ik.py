@@ -28,6 +28,7 @@ import numpy as np
 import pinocchio as pin
 
 from cell.errors import RobotError
+from cell.pose import rigid_inverse
 
 #: Below this |sin| of the shoulder elevation q2 the shoulder is singular: q1 is kept from q_ref.
 SINGULAR = 1e-3
@@ -139,7 +140,7 @@ class PandaKinematics:
 
     @functools.cached_property
     def _tcpMflange(self) -> np.ndarray:
-        return _inv(self.flangeMtcp)
+        return rigid_inverse(self.flangeMtcp)
 
     @functools.cached_property
     def _constants(self):
@@ -248,17 +249,10 @@ def panda_kinematics(model: pin.Model, d, a, flange: str, tcp_frame: str) -> Pan
         return data.oMf[model.getFrameId(frame)].homogeneous
 
     q = np.array([0.3, -0.5, 0.4, -2.0, 0.6, 1.9, 0.7])
-    flangeMtcp = _inv(pose(q, flange)) @ pose(q, tcp_frame)
+    flangeMtcp = rigid_inverse(pose(q, flange)) @ pose(q, tcp_frame)
     kin = PandaKinematics(d, a, flangeMtcp)
     Q = kin.inverse(pose(q, tcp_frame), model.lowerPositionLimit[:7], model.upperPositionLimit[:7], q)
     if len(Q) == 0 or np.abs(Q - q).max(axis=1).min() > 1e-6:
         raise RobotError("the Panda closed-form parameters do not match the URDF (checked at one q); "
-                         "fix panda_d / panda_a or drop them to use the numerical IK only")
+                         "fix closed_form_d / closed_form_a or drop closed_form (numerical IK only)")
     return kin
-
-
-def _inv(M: np.ndarray) -> np.ndarray:
-    out = np.eye(4)
-    out[:3, :3] = M[:3, :3].T
-    out[:3, 3] = -M[:3, :3].T @ M[:3, 3]
-    return out

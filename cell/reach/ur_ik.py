@@ -20,6 +20,7 @@ import numpy as np
 import pinocchio as pin
 
 from cell.errors import RobotError
+from cell.pose import rigid_inverse
 
 ALPHA = np.array([np.pi / 2, 0.0, 0.0, np.pi / 2, -np.pi / 2, 0.0])
 #: Below this |sin θ5| the wrist is singular and θ6 is taken as 0 (any θ6 works).
@@ -48,11 +49,11 @@ class URKinematics:
 
     @functools.cached_property
     def _dh0Mbase(self) -> np.ndarray:
-        return _inv(self.baseMdh0)
+        return rigid_inverse(self.baseMdh0)
 
     @functools.cached_property
     def _tcpMdh6(self) -> np.ndarray:
-        return _inv(self.dh6Mtcp)
+        return rigid_inverse(self.dh6Mtcp)
 
     def inverse(self, baseMtcp: np.ndarray, lower: np.ndarray, upper: np.ndarray,
                 q_ref: np.ndarray | None = None) -> np.ndarray:
@@ -121,11 +122,11 @@ def ur_kinematics(model: pin.Model, d, a, flange: str, tcp_frame: str) -> URKine
     dh0Mdh6 = URKinematics(d, a, np.eye(4), np.eye(4)).forward(zero)[0]
     baseMflange = pinocchio_pose(zero, flange)
     # The flange is DH frame 6 (checked below at another q): baseMdh0 = baseMflange(0) · dh0Mdh6(0)⁻¹.
-    kin = URKinematics(d, a, baseMflange @ _inv(dh0Mdh6), _inv(baseMflange) @ pinocchio_pose(zero, tcp_frame))
+    kin = URKinematics(d, a, baseMflange @ rigid_inverse(dh0Mdh6), rigid_inverse(baseMflange) @ pinocchio_pose(zero, tcp_frame))
     q = np.array([0.3, -1.1, 1.4, -0.7, 0.9, 2.1])
     if np.abs(kin.forward(q)[0] - pinocchio_pose(q, tcp_frame)).max() > 1e-6:
         raise RobotError("the UR DH parameters do not match the URDF (checked at one q); fix "
-                         "ur_d / ur_a or drop them to use the numerical IK only")
+                         "closed_form_d / closed_form_a or drop closed_form (numerical IK only)")
     return kin
 
 
@@ -139,13 +140,3 @@ def _dh(d, a, theta, alpha=ALPHA):
     T[..., 2, 1], T[..., 2, 2], T[..., 2, 3] = sa, ca, np.broadcast_to(d, ct.shape)
     T[..., 3, 3] = 1.0
     return T
-
-
-def _inv(M: np.ndarray) -> np.ndarray:
-    """Inverse of rigid transforms (..., 4, 4)."""
-    R = np.swapaxes(M[..., :3, :3], -1, -2)
-    out = np.zeros_like(M)
-    out[..., :3, :3] = R
-    out[..., :3, 3] = -(R @ M[..., :3, 3, None])[..., 0]
-    out[..., 3, 3] = 1.0
-    return out
