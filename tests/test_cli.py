@@ -60,3 +60,13 @@ def test_without_chromium_plan_still_prints_the_grasp_and_says_how_to_get_it(tmp
     captured = capsys.readouterr()
     assert "q " in captured.out and not png.exists()
     assert "snapshot not written" in captured.err and "apt-get install" in captured.err
+
+
+def test_check_all_classifies_every_candidate_and_keeps_the_choice(tmp_path):
+    fast, full = tmp_path / "fast.json", tmp_path / "full.json"
+    assert main(["plan", "chair", "--json", str(fast)]) == 0
+    assert main(["plan", "chair", "--check-all", "--json", str(full)]) == 0
+    a, b = json.loads(fast.read_text()), json.loads(full.read_text())
+    assert any(c["status"] == "not_checked" for c in a["candidates"])
+    assert not any(c["status"] == "not_checked" for c in b["candidates"])
+    np.testing.assert_allclose(a["q"], b["q"])

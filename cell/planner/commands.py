@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 import time
@@ -24,6 +25,8 @@ class Plan:
         parser.add_argument("--algorithm", choices=("mopso", "nsga2", "mogwo"),
                             help="override the scenario's optimiser")
         parser.add_argument("--seed", type=int, help="override the scenario's seed")
+        parser.add_argument("--check-all", action="store_true",
+                            help="check every candidate's reachability, not only up to the chosen one")
         parser.add_argument("--json", metavar="FILE", type=Path, help="write the plan as JSON")
         parser.add_argument("--snapshot", metavar="FILE", type=Path, help="write a PNG of the cell")
         parser.add_argument("--open", action="store_true", help="show the plan in meshcat and wait")
@@ -31,16 +34,23 @@ class Plan:
     @staticmethod
     def run(args: argparse.Namespace) -> int:
         return run_plan(args.scenario, robot=args.robot, algorithm=args.algorithm, seed=args.seed,
+                        check_all=args.check_all,
                         json_path=args.json, snapshot_path=args.snapshot, open_viewer=args.open)
 
 
-def run_plan(scenario, *, robot=None, algorithm=None, seed=None, json_path: Path | None = None,
-             snapshot_path: Path | None = None, open_viewer: bool = False) -> int:
+def run_plan(scenario, *, robot=None, algorithm=None, seed=None, check_all: bool = False,
+             json_path: Path | None = None, snapshot_path: Path | None = None,
+             open_viewer: bool = False) -> int:
     """Plan `scenario`, print the summary, write the JSON plan and the PNG snapshot if asked, and with
-    `open_viewer` keep meshcat open until Ctrl-C. The `cell plan` command and the demos run this."""
+    `open_viewer` keep meshcat open until Ctrl-C; `check_all` classifies every candidate
+    (`ReachSettings.check_all`). The `cell plan` command and the demos run this."""
     from cell.planner.plan import plan
     from cell.planner.result import plan_to_dict
+    from cell.planner.scenario import load_scenario
 
+    if check_all:
+        scenario = load_scenario(scenario)
+        scenario = dataclasses.replace(scenario, reach=dataclasses.replace(scenario.reach, check_all=True))
     result = plan(scenario, robot=robot, algorithm=algorithm, seed=seed)
     print(summary(result))
     if json_path:
