@@ -55,7 +55,10 @@ class SCH(Problem):
 
     def _evaluate(self, X):
         x = X[:, 0]
-        return np.column_stack([x**2, (x - 2.0) ** 2])
+        F = np.empty((len(X), 2))
+        np.square(x, out=F[:, 0])
+        np.square(x - 2.0, out=F[:, 1])
+        return F
 
     def pareto_front(self, n: int = 1000) -> np.ndarray:
         x = np.linspace(0.0, 2.0, _DENSE)
@@ -75,9 +78,12 @@ class FON(Problem):
 
     def _evaluate(self, X):
         a = 1.0 / np.sqrt(3.0)
-        return np.column_stack(
-            [1.0 - np.exp(-((X - a) ** 2).sum(axis=1)), 1.0 - np.exp(-((X + a) ** 2).sum(axis=1))]
-        )
+        F = np.empty((len(X), 2))
+        F[:, 0] = ((X - a) ** 2).sum(axis=1)
+        F[:, 1] = ((X + a) ** 2).sum(axis=1)
+        np.negative(F, out=F)
+        np.exp(F, out=F)
+        return np.subtract(1.0, F, out=F)
 
     def pareto_front(self, n: int = 1000) -> np.ndarray:
         a = 1.0 / np.sqrt(3.0)
@@ -102,9 +108,10 @@ class KUR(Problem):
 
     def _evaluate(self, X):
         r = np.sqrt(X[:, :-1] ** 2 + X[:, 1:] ** 2)
-        f1 = (-10.0 * np.exp(-0.2 * r)).sum(axis=1)
-        f2 = (np.abs(X) ** 0.8 + 5.0 * np.sin(X**3)).sum(axis=1)
-        return np.column_stack([f1, f2])
+        F = np.empty((len(X), 2))
+        F[:, 0] = (-10.0 * np.exp(-0.2 * r)).sum(axis=1)
+        F[:, 1] = (np.abs(X) ** 0.8 + 5.0 * np.sin(X**3)).sum(axis=1)
+        return F
 
     def pareto_front(self, n: int = 1000) -> np.ndarray:
         from cell.moo import kur_front
@@ -125,9 +132,11 @@ class _ZDT(Problem):
         return X[:, 0]
 
     def _evaluate(self, X):
-        f1 = self._f1(X)
+        F = np.empty((len(X), 2))
+        F[:, 0] = f1 = self._f1(X)
         g = self._g(X)
-        return np.column_stack([f1, g * self._h(f1, g)])
+        np.multiply(g, self._h(f1, g), out=F[:, 1])
+        return F
 
     def _front_f1(self):
         return np.linspace(0.0, 1.0, _DENSE)
