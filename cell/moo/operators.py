@@ -10,12 +10,6 @@ from __future__ import annotations
 
 import numpy as np
 
-#: (scale, offset) turning the lower and upper parents (y1, y2) into twice their distances to the
-#: bounds, (2·y1, 2·(1 − y2)) = scale·(y1, y2) + offset (exactly: the factors are powers of two).
-_TWICE_DISTANCE = (np.array([[2.0], [-2.0]]), np.array([[0.0], [2.0]]))
-#: −1/2 for the first child, +1/2 for the second: children at mid ∓ β_q·diff/2.
-_HALF_DOWN_UP = np.array([[-0.5], [0.5]])
-
 
 def sbx(A: np.ndarray, B: np.ndarray, eta: float, prob: float, prob_var: float,
         rng: np.random.Generator) -> np.ndarray:
@@ -39,27 +33,31 @@ def sbx(A: np.ndarray, B: np.ndarray, eta: float, prob: float, prob_var: float,
     swap = R.take(flat) < 0.5 * prob_var  # R is uniform on [0, prob_var) where `do` holds
     u = rng.random(k)
     a, b = A.take(flat), B.take(flat)
-    y = np.empty((2, k))  # the lower and the upper parent
-    np.minimum(a, b, out=y[0])
-    np.maximum(a, b, out=y[1])
-    diff = y[1] - y[0]
+    y1, y2 = np.minimum(a, b), np.maximum(a, b)
+    diff = y2 - y1
     # 1/β of each child, β = 1 + 2·(distance to its bound)/diff (`safe`: no 0/0 for equal parents)
     safe = np.maximum(diff, 1e-300)
-    r = np.multiply(y, _TWICE_DISTANCE[0])
-    r += _TWICE_DISTANCE[1]
+    r = np.empty((2, k))
+    np.multiply(y1, 2.0, out=r[0])
+    np.subtract(1.0, y2, out=r[1])
+    r[1] *= 2.0
     r += safe
     np.divide(safe, r, out=r)
     e = eta + 1.0
-    t = np.power(r, e, out=r)
-    np.subtract(2.0, t, out=t)  # α
+    t = 2.0 - r**e  # α
     t *= u
-    # β_q^e: α·u up to 1, 1 / (2 − α·u) above
-    above = t > 1.0
-    np.divide(1.0, np.subtract(2.0, t), out=t, where=above)
-    betaq = np.power(t, 1.0 / e, out=t)
-    betaq *= diff
-    betaq *= _HALF_DOWN_UP
-    betaq += 0.5 * (y[0] + y[1])  # the parents' midpoint
+    # β_q^e: α·u up to 1, 1 / (2 − α·u) above (as min(α·u, 1) · max(1, 1 / (2 − α·u)): no masks)
+    q = np.subtract(2.0, t)
+    np.divide(1.0, q, out=q)
+    np.maximum(q, 1.0, out=q)
+    np.minimum(t, 1.0, out=t)
+    t *= q
+    betaq = t ** (1.0 / e)
+    betaq *= 0.5 * diff
+    mid = 0.5 * (y1 + y2)
+    betaq[0] -= mid
+    np.negative(betaq[0], out=betaq[0])  # mid − β_q·diff/2
+    betaq[1] += mid  # mid + β_q·diff/2
     c = np.minimum(np.maximum(betaq, 0.0, out=betaq), 1.0, out=betaq)
     # a swapped variable sends the lower child to the second row: move destinations, not values
     shift = swap * (n * d)
