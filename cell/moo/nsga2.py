@@ -79,10 +79,10 @@ def _survive(Z, F, N):
     sorted by (front, crowding distance descending)."""
     if F.shape[1] == 2 and np.isfinite(F.sum()):
         order, rank = _rank_2d_sorted(F, N)  # rows by f1, so by f1 within each front too
-        last = np.partition(rank, N - 1)[N - 1]
-        pool = np.flatnonzero(rank <= last)
-        by_front = pool[np.argsort(rank[pool], kind="stable")]
-        pool, g = order[by_front], rank[by_front]
+        by_front = np.argsort(rank, kind="stable")
+        g = rank[by_front]
+        m = np.searchsorted(g, g[N - 1], side="right")  # the fronts up to the one holding the N-th
+        pool, g = order[by_front[:m]], g[:m]
         cd = _crowding_sorted_2d(F[pool], g)
     else:
         rank = _rank(F, N)
@@ -102,20 +102,18 @@ def _crowding_sorted_2d(S: np.ndarray, g: np.ndarray) -> np.ndarray:
     objectives, since along a front f2 falls as f1 rises (equal f1 in a front means equal points)."""
     n = len(S)
     new = g[1:] != g[:-1]
-    edge = np.empty(n, dtype=bool)
-    edge[0] = edge[-1] = True
-    edge[1:-1] = new[1:] | new[:-1]
     change = np.flatnonzero(new)
     bounds = np.empty(change.size + 2, dtype=np.intp)  # first row of each front, then n
     bounds[0], bounds[-1] = 0, n
     np.add(change, 1, out=bounds[1:-1])
-    span = np.abs(S[bounds[1:] - 1] - S[bounds[:-1]])
+    first, last = bounds[:-1], bounds[1:] - 1
+    span = np.abs(S[last] - S[first])
     span[span <= 0] = np.inf  # an objective without range adds nothing
     gap = np.abs(S[2:] - S[:-2])
     gap /= span.take(np.cumsum(new[:-1]), axis=0)  # the span of each inner row's front
     cd = np.empty(n)
     np.add(gap[:, 0], gap[:, 1], out=cd[1:-1])
-    cd[edge] = np.inf
+    cd[first] = cd[last] = np.inf  # each front's ends
     return cd
 
 
