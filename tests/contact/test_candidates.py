@@ -6,15 +6,10 @@ import trimesh
 
 from cell.contact import generate_candidates
 from cell.errors import GraspSettingsError, HandsError, NoCandidates
+from cell.grasp.bench import EXAMPLE_HANDS
 from cell.object import builtin_objects, load_object
 
-HANDS = {
-    "table": [[-0.6, 0.3, 0.75], [-0.6, -0.3, 0.75]],
-    "chair": [[-0.2, -0.21, 0.45], [0.2, -0.21, 0.45]],
-    "crate": [[-0.3, 0.1, 0.32], [-0.3, -0.1, 0.32]],
-    "plank": [[-1.2, 0.05, 0.045], [-1.2, -0.05, 0.045]],
-    "stool": [[-0.18, 0.0, 0.63], [-0.1, -0.15, 0.63]],
-}
+HANDS = EXAMPLE_HANDS  # hands at one end of each built-in, object frame
 ANGLE = np.radians(15.0)
 
 
