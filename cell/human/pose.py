@@ -117,7 +117,7 @@ class Person:
 
     def frame_position(self, name: str) -> np.ndarray:
         """(3,) m, world position of the model's frame `name` at `q`."""
-        data = self.model.createData()
+        data = pin.Data(self.model)
         pin.framesForwardKinematics(self.model, data, self.q)
         return self.oMroot[:3, :3] @ data.oMf[self.model.getFrameId(name)].translation + self.oMroot[:3, 3]
 
@@ -202,7 +202,7 @@ def _solver(body: HumanModel) -> _Solver:
     stiff = np.array([next(v for k, v in STIFFNESS.items() if k in n) for n in names])
     scale = body.stature / MODEL_STATURE
     d_bounds = (STANDING[0] * scale, STANDING[1] * scale)
-    data = model.createData()
+    data = pin.Data(model)
     q = pin.neutral(model)
     q[idx] = ref
     pin.framesForwardKinematics(model, data, q)
@@ -264,7 +264,7 @@ def _solve(body: HumanModel, solver: _Solver, hands: np.ndarray, R: np.ndarray, 
 def _iterate(body: HumanModel, solver: _Solver, hands: np.ndarray, R: np.ndarray, base: np.ndarray,
              t: np.ndarray, x: np.ndarray, avoid: tuple[BodyCapsules, Obstacle] | None = None):
     """The weighted damped least-squares iterations from x (see `_solve`)."""
-    model, data = body.model, body.model.createData()
+    model, data = body.model, pin.Data(body.model)
     idx, legs, n = solver.idx, solver.legs, 2 + len(solver.idx)
     coupling = np.tile(CROUCH_COUPLING, 2)
     q = pin.neutral(model)
@@ -331,7 +331,7 @@ def _clearance_rows(body: HumanModel, solver: _Solver, caps: BodyCapsules, obs: 
 def _clearance(body: HumanModel, caps: BodyCapsules, obs: Obstacle, q: np.ndarray, R: np.ndarray,
                root: np.ndarray) -> np.ndarray:
     """(m,) m, signed distance of each capsule to the obstacle at q (-inf: its centre inside)."""
-    model, data = body.model, body.model.createData()
+    model, data = body.model, pin.Data(body.model)
     pin.forwardKinematics(model, data, q)
     oMroot = np.eye(4)
     oMroot[:3, :3], oMroot[:3, 3] = R, root
@@ -343,7 +343,7 @@ def _clearance(body: HumanModel, caps: BodyCapsules, obs: Obstacle, q: np.ndarra
 
 def _person(body: HumanModel, q: np.ndarray, oMroot: np.ndarray, grips: np.ndarray, d: float,
             regions) -> Person:
-    model, data = body.model, body.model.createData()
+    model, data = body.model, pin.Data(body.model)
     pin.forwardKinematics(model, data, q)
     oMi = [oMroot @ data.oMi[j].homogeneous for j in range(model.njoints)]
     parts = tuple(BodyPart(c.name, c.region, frozen(oMi[c.joint][:3, :3] @ c.a + oMi[c.joint][:3, 3]),
