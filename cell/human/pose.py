@@ -61,6 +61,8 @@ STIFFNESS = {"middle": 10.0, "clavicle": 5.0, "wrist": 3.0, "": 1.0}
 LEG_JOINTS = ("hip_Z", "knee_Z", "ankle_Z")
 CROUCH_COUPLING = np.array([1.0, 2.0, 1.0])
 """A crouch c bends hip, knee and ankle by (c, 2c, c): thigh forward, shank back, foot flat."""
+LEG_COUPLING = np.tile(CROUCH_COUPLING, 2)
+"""`CROUCH_COUPLING` for both legs (left, right), in the order of `LEG_JOINTS`."""
 MAX_CROUCH = 0.6
 """rad, deepest crouch (knees bent 69°)."""
 CROUCH_STIFFNESS = 3.0
@@ -152,7 +154,8 @@ def pose_person(hands, toward_person, *, settings: HumanSettings = DEFAULT_SETTI
     R = np.column_stack([forward, [0.0, 0.0, 1.0], np.cross(forward, [0.0, 0.0, 1.0])])
     mid = hands.mean(axis=0)
     base = np.array([mid[0], mid[1], floor_z + body.pelvis_height])
-    x, q, root, grips, clearance = _solve(body, solver, hands, R, base, t, obs)
+    data = pin.Data(body.model)
+    x, q, root, grips, clearance = _solve(body, solver, hands, R, base, t, data, obs)
     d = float(x[0])
     error = np.linalg.norm(grips - hands, axis=1)
     if not error.max() <= HOLD_TOLERANCE:                  # (NaN: refused)
@@ -171,9 +174,7 @@ def pose_person(hands, toward_person, *, settings: HumanSettings = DEFAULT_SETTI
         raise HandsError(f"no collision-free posture holds the hands {hands.round(3).tolist()}: the "
                          f"person's {name} stays in the object ({depth}); move the hands to where the "
                          f"person can stand clear of the object (an edge facing toward_person)")
-    oMroot = np.eye(4)
-    oMroot[:3, :3], oMroot[:3, 3] = R, root
-    return _person(body, q, oMroot, grips, d, settings.regions)
+    return _person(body, data, q, _oMroot(R, root), grips, d, settings.regions)
 
 
 @dataclass(frozen=True, eq=False)
@@ -189,6 +190,7 @@ class _Solver:
     max_span: float          # m, the widest hold: grip to grip with both arms out sideways
     knee_height: float       # m above the soles
     ankle: int               # frame id of the left ankle (it stays on the floor as the knees bend)
+    ankle0: np.ndarray       # (3,) m, its position in the pelvis frame at c = 0 (the feet's place)
 
 
 @functools.lru_cache(maxsize=8)
@@ -211,12 +213,14 @@ def _solver(body: HumanModel) -> _Solver:
     shoulders = [data.oMi[model.getJointId(f"{s}_shoulder_Z")].translation for s in ("left", "right")]
     arm = np.linalg.norm(data.oMf[body.grip_frames[0]].translation - shoulders[0])
     knee = data.oMi[model.getJointId("left_knee_Z")].translation[1] + body.pelvis_height
+    ankle = model.getFrameId("left_foot_virtual")
     return _Solver(idx=idx, legs=legs, lo=np.r_[d_bounds[0], 0.0, model.lowerPositionLimit[idx]],
                    hi=np.r_[d_bounds[1], MAX_CROUCH, model.upperPositionLimit[idx]],
                    x_ref=np.r_[np.clip(d_ref, *d_bounds), 0.0, ref],
                    inv_weight=1.0 / np.r_[STANDING_STIFFNESS, CROUCH_STIFFNESS, stiff],
                    max_span=float(np.linalg.norm(shoulders[0] - shoulders[1]) + 2 * arm),
-                   knee_height=float(knee), ankle=model.getFrameId("left_foot_virtual"))
+                   knee_height=float(knee), ankle=ankle,
+                   ankle0=frozen(data.oMf[ankle].translation.copy()))
 
 
 def _check_hold(body: HumanModel, solver: _Solver, hands: np.ndarray, floor_z: float) -> None:
@@ -234,9 +238,10 @@ def _check_hold(body: HumanModel, solver: _Solver, hands: np.ndarray, floor_z: f
 
 
 def _solve(body: HumanModel, solver: _Solver, hands: np.ndarray, R: np.ndarray, base: np.ndarray,
-           t: np.ndarray, obs: Obstacle | None = None):
+           t: np.ndarray, data: pin.Data, obs: Obstacle | None = None):
     """(x = [d, c, q[idx]], q, root (3,) world, grips (2, 3) world, clearance (m,) m) closest to the
-    hand points; clearance: the signed distances of `BodyCapsules` to `obs` (inf without it).
+    hand points, `data` left at q; clearance: the signed distances of `BodyCapsules` to `obs` (inf
+    without it, and for a capsule farther than `ACTIVATION` from its bounds).
 
     The crouch c sets hip, knee and ankle to (c, 2c, c): the feet stay flat and the pelvis, its
     orientation unchanged, moves by minus the ankle's motion in the pelvis frame (feet fixed). With
@@ -244,43 +249,40 @@ def _solve(body: HumanModel, solver: _Solver, hands: np.ndarray, R: np.ndarray, 
     it with one row per capsule nearer than `ACTIVATION`: its distance may not shrink, and one nearer
     than `CLEARANCE` is pushed out by the difference (the standing distance, the crouch and the
     trunk's flexion resolve it, the hands staying on their points)."""
-    x, q, root, grips, clearance = _iterate(body, solver, hands, R, base, t, solver.x_ref.copy())
+    x, q, root, grips, clearance = _iterate(body, solver, hands, R, base, t, data, solver.x_ref.copy())
     if obs is None:
         return x, q, root, grips, clearance
     caps = body_capsules(body)
-    clearance = _clearance(body, caps, obs, q, R, root)
-    if clearance.min() >= 0.0:
+    oMj = joint_placements(body.model, data, _oMroot(R, root), caps.joints)
+    clearance = _clearance(obs, caps, oMj, distances(obs, caps, oMj, within=0.0)[0])
+    if clearance.min() >= 0.0:               # (a capsule clear of the bounds is clear: inf)
         return x, q, root, grips, clearance
     back = solver.x_ref.copy()
     back[0] = solver.hi[0]
     for start in (x, back):                  # from the free posture; from the farthest stance
-        x, q, root, grips, _ = _iterate(body, solver, hands, R, base, t, start, (caps, obs))
-        clearance = _clearance(body, caps, obs, q, R, root)
+        x, q, root, grips, d = _iterate(body, solver, hands, R, base, t, data, start, (caps, obs))
+        clearance = _clearance(obs, caps, joint_placements(body.model, data, _oMroot(R, root), caps.joints), d)
         if clearance.min() >= -PENETRATION_TOLERANCE and np.linalg.norm(grips - hands, axis=1).max() <= HOLD_TOLERANCE:
             break
     return x, q, root, grips, clearance
 
 
 def _iterate(body: HumanModel, solver: _Solver, hands: np.ndarray, R: np.ndarray, base: np.ndarray,
-             t: np.ndarray, x: np.ndarray, avoid: tuple[BodyCapsules, Obstacle] | None = None):
-    """The weighted damped least-squares iterations from x (see `_solve`)."""
-    model, data = body.model, pin.Data(body.model)
-    idx, legs, n = solver.idx, solver.legs, 2 + len(solver.idx)
-    coupling = np.tile(CROUCH_COUPLING, 2)
+             t: np.ndarray, data: pin.Data, x: np.ndarray, avoid: tuple[BodyCapsules, Obstacle] | None = None):
+    """The weighted damped least-squares iterations from x (see `_solve`); `data` is left at the
+    q returned, and the clearance returned (with `avoid`) is that of this q."""
+    model, idx, legs = body.model, solver.idx, solver.legs
     q = pin.neutral(model)
-    pin.framesForwardKinematics(model, data, q)
-    ankle0 = data.oMf[solver.ankle].translation.copy()      # at c = 0: the feet's place
     request = coal.DistanceRequest()
     request.enable_signed_distance = True
-    J = np.empty((6, n))
+    J = np.empty((6, len(solver.x_ref)))
     J[:3, 0] = J[3:, 0] = t
     clearance = np.full(1, np.inf)
     for _ in range(MAX_ITERATIONS):
-        q[idx], q[legs] = x[2:], coupling * x[1]
+        q[idx], q[legs] = x[2:], LEG_COUPLING * x[1]
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
-        ankle = data.oMf[solver.ankle].translation.copy()
-        root = base + x[0] * t + R @ (ankle0 - ankle)
+        root = base + x[0] * t + R @ (solver.ankle0 - data.oMf[solver.ankle].translation)
         grips = np.array([data.oMf[f].translation for f in body.grip_frames]) @ R.T + root
         e = (hands - grips).reshape(6)
         d_ankle = pin.getFrameJacobian(model, data, solver.ankle, pin.LOCAL_WORLD_ALIGNED)[:3, legs[:3]]
@@ -298,7 +300,9 @@ def _iterate(body: HumanModel, solver: _Solver, hands: np.ndarray, R: np.ndarray
                 break
             A, e = np.vstack([J, rows]), np.r_[e, b]
         AW = A * solver.inv_weight
-        pinv = AW.T @ np.linalg.inv(A @ AW.T + (DAMPING + e @ e) * np.eye(len(e)))   # weighted, damped
+        M = A @ AW.T
+        M.flat[::len(e) + 1] += DAMPING + e @ e
+        pinv = AW.T @ np.linalg.inv(M)                          # weighted, damped
         posture = POSTURE_GAIN * (solver.x_ref - x)
         x = np.clip(x + pinv @ e + posture - pinv @ (A @ posture), solver.lo, solver.hi)
     return x, q, root, grips, clearance
@@ -310,41 +314,40 @@ def _clearance_rows(body: HumanModel, solver: _Solver, caps: BodyCapsules, obs: 
     """(rows (k, 2 + n), targets (k,) m, clearance (m,) m): d(distance)/dx of the k capsules nearer
     the obstacle than `ACTIVATION`, and how much each must grow (≥ 0)."""
     model, idx, legs = body.model, solver.idx, solver.legs
-    oMroot = np.eye(4)
-    oMroot[:3, :3], oMroot[:3, 3] = R, root
-    d, p, normal = distances(obs, caps, joint_placements(model, data, oMroot, caps.joints),
+    d, p, normal = distances(obs, caps, joint_placements(model, data, _oMroot(R, root), caps.joints),
                              within=ACTIVATION, request=request)
     active = np.flatnonzero(d < ACTIVATION)
     rows = np.empty((len(active), 2 + len(idx)))
-    coupling = np.tile(CROUCH_COUPLING, 2)
     for r, k in enumerate(active):
         j = int(caps.joints[k])
         Jj = pin.getJointJacobian(model, data, j, pin.LOCAL_WORLD_ALIGNED)
         arm = R.T @ (p[k] - root) - data.oMi[j].translation
         grow = -normal[k] @ R @ (Jj[:3] - pin.skew(arm) @ Jj[3:])     # (nv,) distance per joint
         rows[r, 0] = -normal[k] @ t
-        rows[r, 1] = grow[legs] @ coupling - normal[k] @ root_dc
+        rows[r, 1] = grow[legs] @ LEG_COUPLING - normal[k] @ root_dc
         rows[r, 2:] = grow[idx]
     return rows, np.maximum(CLEARANCE - d[active], 0.0), d
 
 
-def _clearance(body: HumanModel, caps: BodyCapsules, obs: Obstacle, q: np.ndarray, R: np.ndarray,
-               root: np.ndarray) -> np.ndarray:
-    """(m,) m, signed distance of each capsule to the obstacle at q (-inf: its centre inside)."""
-    model, data = body.model, pin.Data(body.model)
-    pin.forwardKinematics(model, data, q)
-    oMroot = np.eye(4)
-    oMroot[:3, :3], oMroot[:3, 3] = R, root
-    oMj = joint_placements(model, data, oMroot, caps.joints)
-    d = distances(obs, caps, oMj)[0]
+def _clearance(obs: Obstacle, caps: BodyCapsules, oMj: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """(m,) m, the signed distances `d` of the capsules (joints at oMj (m, 4, 4), world) to the
+    obstacle, -inf where a capsule's centre is inside it."""
+    d = d.copy()
     d[inside(obs, caps, oMj)] = -np.inf
     return d
 
 
-def _person(body: HumanModel, q: np.ndarray, oMroot: np.ndarray, grips: np.ndarray, d: float,
+def _oMroot(R: np.ndarray, root: np.ndarray) -> np.ndarray:
+    """(4, 4) the pelvis frame in the world: rotation R (3, 3), origin root (3,) m."""
+    oMroot = np.eye(4)
+    oMroot[:3, :3], oMroot[:3, 3] = R, root
+    return oMroot
+
+
+def _person(body: HumanModel, data: pin.Data, q: np.ndarray, oMroot: np.ndarray, grips: np.ndarray, d: float,
             regions) -> Person:
-    model, data = body.model, pin.Data(body.model)
-    pin.forwardKinematics(model, data, q)
+    """The `Person` at q (`data` at q: its joint placements are read)."""
+    model = body.model
     oMi = [oMroot @ data.oMi[j].homogeneous for j in range(model.njoints)]
     parts = tuple(BodyPart(c.name, c.region, frozen(oMi[c.joint][:3, :3] @ c.a + oMi[c.joint][:3, 3]),
                            frozen(oMi[c.joint][:3, :3] @ c.b + oMi[c.joint][:3, 3]), c.radius)
