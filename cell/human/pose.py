@@ -347,11 +347,21 @@ def _oMroot(R: np.ndarray, root: np.ndarray) -> np.ndarray:
 def _person(body: HumanModel, data: pin.Data, q: np.ndarray, oMroot: np.ndarray, grips: np.ndarray, d: float,
             regions) -> Person:
     """The `Person` at q (`data` at q: its joint placements are read)."""
-    model = body.model
-    oMi = [oMroot @ data.oMi[j].homogeneous for j in range(model.njoints)]
-    parts = tuple(BodyPart(c.name, c.region, frozen(oMi[c.joint][:3, :3] @ c.a + oMi[c.joint][:3, 3]),
-                           frozen(oMi[c.joint][:3, :3] @ c.b + oMi[c.joint][:3, 3]), c.radius)
-                  for c in body.capsules if c.region in regions)
-    poses = np.array([oMi[g.parentJoint] @ g.placement.homogeneous for g in body.visual_model.geometryObjects])
-    return Person(model=model, q=frozen(q), oMroot=frozen(oMroot), stature=body.stature, hands=frozen(grips),
-                  standing_distance=d, parts=parts, visual_model=body.visual_model, mesh_poses=frozen(poses))
+    joints, ends, mesh_joints, jMmesh = _body_frames(body)
+    oMi = oMroot @ np.array([data.oMi[j].homogeneous for j in range(body.model.njoints)])
+    M = oMi[joints]
+    ab = (M[:, None, :3, :3] @ ends[..., None])[..., 0] + M[:, None, :3, 3]      # (m, 2, 3) world
+    parts = tuple(BodyPart(c.name, c.region, frozen(a), frozen(b), c.radius)
+                  for c, (a, b) in zip(body.capsules, ab) if c.region in regions)
+    return Person(model=body.model, q=frozen(q), oMroot=frozen(oMroot), stature=body.stature,
+                  hands=frozen(grips), standing_distance=d, parts=parts, visual_model=body.visual_model,
+                  mesh_poses=frozen(oMi[mesh_joints] @ jMmesh))
+
+
+@functools.lru_cache(maxsize=8)
+def _body_frames(body: HumanModel):
+    """What `_person` places, in joint frames: (capsule joints (m,), capsule ends a, b (m, 2, 3) m,
+    mesh joints (g,), mesh placements (g, 4, 4))."""
+    meshes = body.visual_model.geometryObjects
+    return (np.array([c.joint for c in body.capsules]), np.array([[c.a, c.b] for c in body.capsules]),
+            np.array([g.parentJoint for g in meshes]), np.array([g.placement.homogeneous for g in meshes]))
