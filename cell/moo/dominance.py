@@ -111,24 +111,49 @@ def crowding_distance(F, groups=None) -> np.ndarray:
     do not all inherit its +inf.
     """
     F = _finite_or_zero(as_objectives(F))
-    n = len(F)
-    groups = np.zeros(n, dtype=np.int64) if groups is None else np.asarray(groups)
-    copy = _copies(F, groups)
-    keep = np.flatnonzero(~copy)
-    G, g = F[keep], groups[keep]
-    # per objective: rows by group, then by the objective (so the groups lie in the same places)
-    cols = [np.ascontiguousarray(G[:, j]) for j in range(F.shape[1])]
-    orders = [np.lexsort((f, g)) for f in cols]
-    sg = g[orders[0]] if len(keep) else g
-    start = np.ones(len(keep), dtype=bool)
+    C = np.ascontiguousarray(F.T)
+    if groups is None:
+        ix = np.argsort(C, axis=1, kind="stable")
+        copy = _copies_in_order(F, None, ix[0])
+        if copy is not None:
+            ix = ix[~copy[ix]].reshape(len(C), -1)
+        return _crowding(_sorted(C, ix), ix, len(F))
+    groups = np.asarray(groups)
+    ix = _group_orders(C, groups)
+    copy = _copies_in_order(F, groups, ix[0])
+    if copy is not None:
+        ix = ix[~copy[ix]].reshape(len(C), -1)
+    sg = groups[ix[0]]
+    start = np.ones(ix.shape[1], dtype=bool)
     start[1:] = sg[1:] != sg[:-1]
-    dist = np.zeros(n)
-    dist[keep] = _crowding(cols, orders, start)
-    return dist
+    return _crowding(_sorted(C, ix), ix, len(F), start)
 
 
 def _finite_or_zero(F: np.ndarray) -> np.ndarray:
     return F if _finite_rows(F) is None else np.where(np.isfinite(F), F, 0.0)
+
+
+def _group_orders(C: np.ndarray, groups: np.ndarray) -> np.ndarray:
+    """(m, n) int: per objective j, the rows ordered by group, then by C[j], then by index (each
+    row of the result is `np.lexsort((C[j], groups))`)."""
+    ix = np.argsort(C, axis=1, kind="stable")
+    by_group = np.argsort(groups[ix], axis=1, kind="stable")
+    return ix.reshape(-1)[by_group + ix.shape[1] * np.arange(len(ix))[:, None]]
+
+
+def _copies_in_order(F: np.ndarray, groups: np.ndarray | None, order: np.ndarray) -> np.ndarray | None:
+    """`_copies(F, groups)`, or None when there are none. `order` : the rows by group then by the
+    first objective; identical rows of a group lie within a run of equal first objectives there, so
+    no equal neighbours in `order` (the common case) means no copies."""
+    f = F[order, 0]
+    same = f[1:] == f[:-1]
+    if groups is not None:
+        g = groups[order]
+        same &= g[1:] == g[:-1]
+    if not same.any():
+        return None
+    copy = _copies(F, np.zeros(len(F), dtype=np.int64) if groups is None else groups)
+    return copy if copy.any() else None
 
 
 def _copies(F: np.ndarray, groups: np.ndarray) -> np.ndarray:
@@ -142,36 +167,42 @@ def _copies(F: np.ndarray, groups: np.ndarray) -> np.ndarray:
     return copy
 
 
-def _crowding(cols: list, orders: list, start: np.ndarray | None = None) -> np.ndarray:
-    """Crowding distance of n rows given their objectives `cols` (m arrays (n,)) and, per objective
-    j, `orders[j]`: the rows ordered by group, then by cols[j]; `start` (k,) bool marks each
-    group's first place (groups lie in the same places in every order); None: one group (the fast
-    path of the truncation)."""
-    dist = np.zeros(len(cols[0]))
-    k = len(orders[0])
+def _sorted(C: np.ndarray, ix: np.ndarray) -> np.ndarray:
+    """(m, k) values C[j, ix[j]]: each objective in its order. C : (m, n) C-contiguous."""
+    return C.reshape(-1)[ix + C.shape[1] * np.arange(len(C))[:, None]]
+
+
+def _crowding(S: np.ndarray, ix: np.ndarray, n: int, start: np.ndarray | None = None) -> np.ndarray:
+    """Crowding distance (n,) of the rows in `ix`, 0 for the others.
+
+    ix : (m, k) int, per objective j the rows ordered by group, then by objective j; S : (m, k) their
+    values (`_sorted`). start : (k,) bool marking each group's first place (groups lie in the same
+    places in every row of ix); None: one group (the truncation's fast path). Objectives are summed
+    in order, 0 + c_0 + c_1 + ..., by one `bincount`.
+    """
+    m, k = ix.shape
     if k == 0:
-        return dist
+        return np.zeros(n)
     if start is None:
-        for col, order in zip(cols, orders):
-            f = col[order]
-            if f[-1] > f[0]:
-                dist[order[1:-1]] += (f[2:] - f[:-2]) / (f[-1] - f[0])
-            dist[order[0]] = dist[order[-1]] = np.inf
+        span = S[:, -1] - S[:, 0]
+        span[span <= 0] = np.inf  # a zero range adds nothing
+        gap = S[:, 2:] - S[:, :-2]
+        gap /= span[:, None]
+        dist = np.bincount(ix[:, 1:-1].ravel(), weights=gap.ravel(), minlength=n) if k > 2 else np.zeros(n)
+        dist[ix[:, 0]] = np.inf
+        dist[ix[:, -1]] = np.inf
         return dist
     end = np.ones(k, dtype=bool)
     end[:-1] = start[1:]
     ends = start | end
     gid = np.cumsum(start) - 1
-    inner = np.flatnonzero(~ends)
-    for col, order in zip(cols, orders):
-        f = col[order]
-        span = (f[end] - f[start])[gid]
-        gap = np.zeros(k)
-        gap[inner] = f[inner + 1] - f[inner - 1]
-        contrib = np.divide(gap, span, out=np.zeros(k), where=span > 0)
-        contrib[ends] = np.inf
-        dist[order] += contrib
-    return dist
+    span = (S[:, end] - S[:, start])[:, gid]
+    span[span <= 0] = np.inf
+    gap = np.zeros((m, k))
+    gap[:, 1:-1] = S[:, 2:] - S[:, :-2]
+    gap /= span
+    gap[:, ends] = np.inf
+    return np.bincount(ix.ravel(), weights=gap.ravel(), minlength=n)
 
 
 def crowding_truncate(F, excess: int) -> np.ndarray:
@@ -190,18 +221,25 @@ def crowding_truncate(F, excess: int) -> np.ndarray:
         return np.arange(n)
     alive = np.ones(n, dtype=bool)
     finite = _finite_rows(F)
+    G = _finite_or_zero(F)
+    C = np.ascontiguousarray(G.T)
+    ix = np.argsort(C, axis=1, kind="stable")
     first = [] if finite is None else [np.flatnonzero(~finite)]
-    first.append(np.flatnonzero(_copies(_finite_or_zero(F), np.zeros(n, dtype=np.int64))))
+    copy = _copies_in_order(G, None, ix[0])
+    if copy is not None:
+        first.append(np.flatnonzero(copy))
     for rows in first:
         gone = rows[alive[rows]][:excess]
         alive[gone] = False
         excess -= gone.size
-    cols = [np.ascontiguousarray(f) for f in _finite_or_zero(F).T]
-    orders = [np.argsort(f, kind="stable") for f in cols]
+    m = len(C)
+    S = _sorted(C, ix)
     while excess > 0:
-        orders = [o[alive[o]] for o in orders]
-        cd = _crowding(cols, orders)
-        rows = orders[0]
+        keep = alive[ix]
+        ix = ix[keep].reshape(m, -1)
+        S = S[keep].reshape(m, -1)
+        cd = _crowding(S, ix, n)
+        rows = ix[0]
         r = max(1, (excess + 3) // 4)
         alive[rows[np.argsort(cd[rows], kind="stable")[:r]]] = False
         excess -= r
