@@ -12,6 +12,9 @@ objectives), which is what the engine's hot loops call too — there is no secon
 
 from __future__ import annotations
 
+import heapq
+import math
+
 import moocore
 import numpy as np
 
@@ -209,11 +212,12 @@ def crowding_truncate(F, excess: int) -> np.ndarray:
     """Indices (k − excess,) ascending of the rows of F (k, n_obj) kept after removing `excess` of
     least crowding distance: an archive's or a last front's truncation (SMPSO's archive).
 
-    Degenerate (+inf) rows go first, then copies of an identical row (crowding 0). Then removal goes
-    in rounds, each taking a quarter of the remaining excess (at least one), the crowding distances
-    recomputed between rounds, so the survivors stay evenly spread (one-shot removal by crowding
-    opens gaps where neighbours go together). Each objective is sorted once: removing rows keeps
-    the others in order.
+    Degenerate (+inf) rows go first, then copies of an identical row (crowding 0). Then the rows go
+    one at a time, the least crowded first (ties: the lower in f1, then the lower index), the
+    crowding distances recomputed after each removal ("remove one, recompute"), so the survivors
+    stay evenly spread: removal by one-shot crowding opens gaps where neighbours go together.
+    A removal changes only its neighbours' distances (the ends, +inf, stay), which `_remove_one_by_one`
+    updates in a heap; once every remaining row is an end, the distances are recomputed in full.
     """
     F = as_objectives(F)
     n = len(F)
@@ -233,14 +237,76 @@ def crowding_truncate(F, excess: int) -> np.ndarray:
         alive[gone] = False
         excess -= gone.size
     m = len(C)
-    S = _sorted(C, ix)
-    while excess > 0:
-        keep = alive[ix]
-        ix = ix[keep].reshape(m, -1)
-        S = S[keep].reshape(m, -1)
-        cd = _crowding(S, ix, n)
+    if excess > 0 and first:
+        ix = ix[alive[ix]].reshape(m, -1)
+    if excess > 0:
+        excess -= _remove_one_by_one(C, ix, alive, excess)
+    while excess > 0:  # only ends (+inf) left: each removal moves an end, so recompute in full
+        ix = ix[alive[ix]].reshape(m, -1)
+        cd = _crowding(_sorted(C, ix), ix, n)
         rows = ix[0]
-        r = max(1, (excess + 3) // 4)
-        alive[rows[np.argsort(cd[rows], kind="stable")[:r]]] = False
-        excess -= r
+        alive[rows[np.argmin(cd[rows])]] = False
+        excess -= 1
     return np.flatnonzero(alive)
+
+
+def _remove_one_by_one(C: np.ndarray, ix: np.ndarray, alive: np.ndarray, excess: int) -> int:
+    """Remove up to `excess` rows (in `alive`, in place) one at a time, least crowded first, while
+    the least crowded is finite; returns how many went.
+
+    C : (m, n) C-contiguous objectives; ix : (m, k) the alive rows in each objective's order. The
+    m orders are laid end to end, place j·k + p holding objective j's p-th row, as one doubly linked
+    list (an objective's ends are +inf and never go, so no link crosses from one to the next); a
+    removal unlinks the row in each objective and recomputes its neighbours' distances from their
+    new neighbours (the same sum in the same order as `_crowding`); a heap of (distance, place in
+    f1 order, row), stale entries skipped, gives the next. Plain Python: a removal costs a few
+    microseconds where a numpy recomputation costs tens.
+    """
+    m, k = ix.shape
+    n = C.shape[1]
+    S = _sorted(C, ix)
+    cd = _crowding(S, ix, n)
+    span = S[:, -1] - S[:, 0]
+    span[span <= 0] = np.inf
+    where = np.empty(m * n, dtype=np.intp)  # where[j·n + row]: the row's place in objective j
+    where[(ix + n * np.arange(m)[:, None]).ravel()] = np.arange(m * k)
+    where = where.tolist()
+    value, row_at, scale = S.ravel().tolist(), ix.ravel().tolist(), np.repeat(span, k).tolist()
+    prv, nxt = list(range(-1, m * k - 1)), list(range(1, m * k + 1))
+    dist = cd.tolist()
+    heap = [(dist[i], p, i) for p, i in enumerate(row_at[:k])]
+    heapq.heapify(heap)
+    inf = math.inf
+    offsets = range(0, m * n, n)
+    gone = []
+    dead = [False] * n
+    while len(gone) < excess:
+        d, _, i = heap[0]
+        if dead[i] or d != dist[i]:
+            heapq.heappop(heap)  # stale
+            continue
+        if d == inf:
+            break
+        heapq.heappop(heap)
+        dead[i] = True
+        gone.append(i)
+        touched = set()
+        for o in offsets:
+            p = where[o + i]
+            a, b = prv[p], nxt[p]
+            nxt[a] = b
+            prv[b] = a
+            touched.add(row_at[a])
+            touched.add(row_at[b])
+        for t in touched:
+            if dist[t] == inf:
+                continue
+            d = 0.0
+            for o in offsets:
+                p = where[o + t]
+                d += (value[nxt[p]] - value[prv[p]]) / scale[p]
+            if d != dist[t]:
+                dist[t] = d
+                heapq.heappush(heap, (d, where[t], t))
+    alive[gone] = False
+    return len(gone)

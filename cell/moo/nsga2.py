@@ -14,9 +14,11 @@ f1 = 0 it dominates the whole front 0, and only front 0 then breeds. With domina
 ends of later fronts (+inf crowding) breed too. Two more departures from our earlier code, both
 pymoo's behaviour: parents are paired without replacement (each tournament winner parents about as
 many children; random pairs with replacement leave a third of the pool unused), and equal survival
-keys are ordered at random. The last front is cut in rounds (`crowding_truncate`). Measured now
-(ZDT2, seeds 0–29): median IGD 0.029, mean 0.051, 2 of 30 seeds partly collapsed (19 and 70
-points, IGD 0.37 and 0.33); pymoo's NSGA-II, same seeds: median 0.026, mean 0.033, 1 of 30 at 0.18.
+keys are ordered at random. The last front is cut one row at a time, crowding recomputed after
+each (`crowding_truncate`). Measured now (ZDT2, seeds 0–29): median IGD 0.030, mean 0.040, 1 of
+30 seeds partly collapsed (44 points, IGD 0.30; with the cut in rounds of a quarter of the
+excess: median 0.029, mean 0.051, 2 of 30); pymoo's NSGA-II, same seeds: median 0.026, mean
+0.033, 1 of 30 at 0.18.
 `_survive`, `_tournaments`, `_offspring`.
 
 The variables are handled scaled to the unit cube, z = (x − xl) / (xu − xl) (the operators are
@@ -73,8 +75,8 @@ class NSGA2Options:
 
 def _survive(Z, F, N, rng):
     """The N best rows of (Z, F), best first: whole fronts, the last one that fits only partly cut
-    by `crowding_truncate` (crowding recomputed as points go, which spreads the survivors more
-    evenly than Deb's one-shot cut); sorted by (front, crowding distance descending, random).
+    by `crowding_truncate` (one row at a time, crowding recomputed after each, which spreads the
+    survivors more evenly than Deb's one-shot cut); sorted by (front, crowding distance descending, random).
     Returns Z, F and the rows' crowding distances (within their fronts)."""
     rank = non_dominated_rank(F)
     last = np.partition(rank, N - 1)[N - 1]  # the front holding the N-th best row

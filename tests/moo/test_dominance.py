@@ -103,9 +103,10 @@ def test_crowding_truncate_keeps_the_ends_and_spreads_the_rest():
     assert gaps.max() < 0.35  # no hole opened by removing neighbours together
 
 
-def _truncate_by_rounds(F, excess):
-    """The documented rule, step by step on the public crowding_distance: copies first, then rounds
-    of a quarter of the remaining excess (at least 1), least crowded first, ties in f1 order."""
+def _truncate_one_by_one(F, excess):
+    """The documented rule, step by step on the public crowding_distance: copies first, then one row
+    at a time, the least crowded of the rows left (crowding recomputed from scratch each time),
+    ties by f1 order (then index)."""
     alive = np.ones(len(F), dtype=bool)
     for i in range(len(F)):
         if excess and any((F[j] == F[i]).all() for j in range(i)):
@@ -113,25 +114,26 @@ def _truncate_by_rounds(F, excess):
             excess -= 1
     while excess > 0:
         rows = np.flatnonzero(alive)
-        rows = rows[np.argsort(F[rows, 0], kind="stable")]
         cd = crowding_distance(F[rows])
-        r = max(1, (excess + 3) // 4)
-        alive[rows[np.argsort(cd, kind="stable")[:r]]] = False
-        excess -= r
+        place = np.empty(len(rows))
+        place[np.argsort(F[rows, 0], kind="stable")] = np.arange(len(rows))
+        alive[rows[np.lexsort((place, cd))[0]]] = False
+        excess -= 1
     return np.flatnonzero(alive)
 
 
 @pytest.mark.parametrize("n_obj", [2, 3])
 @pytest.mark.parametrize("seed", range(4))
-def test_crowding_truncate_is_the_round_by_round_rule(n_obj, seed):
-    """Both code paths (two objectives in opposite orders, and the general one) against the rule
-    applied literally; fronts with and without copies, and a dominated (mixed) set."""
+def test_crowding_truncate_is_the_one_by_one_rule(n_obj, seed):
+    """The heap-and-links removal against the rule applied literally; fronts with and without
+    copies, a dominated (mixed) set, and integer ties; `len(F) - 3` leaves only ends at the last."""
     from cell.moo.dominance import crowding_truncate
 
     rng = np.random.default_rng(seed)
     X = rng.random((60, n_obj))
     front = X / np.linalg.norm(X, axis=1, keepdims=True)  # mutually non-dominated (a sphere's octant)
     with_copies = np.concatenate([front, front[:7]])
-    for F in (front, with_copies, X):
+    ties = rng.integers(0, 5, (40, n_obj)).astype(float)
+    for F in (front, with_copies, X, ties):
         for excess in (1, 5, 23, len(F) - 3):
-            np.testing.assert_array_equal(crowding_truncate(F, excess), _truncate_by_rounds(F, excess))
+            np.testing.assert_array_equal(crowding_truncate(F, excess), _truncate_one_by_one(F, excess))
