@@ -136,22 +136,15 @@ def _assemble(robot, oMbase, parts, timed: list[Timed], path: np.ndarray) -> Mot
 
 def _verify(checker: CollisionChecker, Q: np.ndarray, segment: str, radii: np.ndarray, touching=None) -> None:
     """`NoPath` at the first sample of Q (k, nq) in collision or out of the joint limits; where
-    `touching` (k,) is True the jaw geometries may touch the object (`CollisionChecker.first_collision`
-    elsewhere, its containment test vouched for by the link-step bound `radii`)."""
+    `touching` (k,) is True the jaw geometries may touch the object (`CollisionChecker.first_collision`,
+    its containment test vouched for by the link-step bound `radii`)."""
     robot = checker.robot
     outside = np.flatnonzero(np.any((Q < robot.lower - 1e-9) | (Q > robot.upper + 1e-9), axis=1))
     if outside.size:
         raise NoPath(f"{segment}: sample {outside[0]} leaves the joint limits")
-    touching = np.zeros(len(Q), dtype=bool) if touching is None else np.asarray(touching, dtype=bool)
-    free = np.flatnonzero(~touching)
-    hit = checker.first_collision(Q[free], radii) if free.size else None
+    hit = checker.first_collision(Q, radii, touching)
     if hit is not None:
-        raise NoPath(f"{segment}: {hit[1].robot} hits {hit[1].other} ({hit[1].kind}) at sample {free[hit[0]]}")
-    fingers = {robot.collision_model.geometryObjects[i].name for i in robot.finger_geometries}
-    for i in np.flatnonzero(touching):
-        hits = [c for c in checker.check(Q[i]) if not (c.kind == "object" and c.robot in fingers)]
-        if hits:
-            raise NoPath(f"{segment}: {hits[0].robot} hits {hits[0].other} ({hits[0].kind}) at sample {i}")
+        raise NoPath(f"{segment}: {hit[1].robot} hits {hit[1].other} ({hit[1].kind}) at sample {hit[0]}")
 
 
 def _approach(robot: Robot, q_pre: np.ndarray, q_open: np.ndarray, step: float) -> np.ndarray:

@@ -23,9 +23,10 @@ collides, the origins of the robot's geometries are tested for containment in th
 reported as kind "object" with `other`
 "<object> (inside)". A link inside the object with its origin outside is not seen.
 
-The checker keeps its Pinocchio data, coal requests and a broad phase (Pinocchio's dynamic AABB
-tree manager, which honours the per-pair margins) between calls (model/data separation); it is not
-thread-safe. A free answer comes from the broad phase; a collision is then confirmed pair by pair.
+The checker keeps its Pinocchio data, coal requests and a broad phase (Pinocchio's sweep-and-prune
+manager, which honours the per-pair margins) between calls (model/data separation); it is not
+thread-safe. A free answer comes from the broad phase (sweep and prune); a collision is then
+confirmed pair by pair.
 """
 
 from __future__ import annotations
@@ -127,17 +128,29 @@ class CollisionChecker:
             add(box.name, coal.Box(*np.asarray(box.size, dtype=float)), pin.SE3(
                 np.asarray(box.pose, dtype=float)), "obstacle")
         self.geometry_model = gm
-        self.geometry_data = pin.GeometryData(gm)
-        for request, m in zip(self.geometry_data.collisionRequests, margins):
-            request.security_margin = m
         self.kinds = tuple(kinds)
         self.names = tuple(g.name for g in gm.geometryObjects)
         self.data = robot.model.createData()
         self._n_robot = n_robot
-        # A dynamic AABB tree skips the far pairs: it answers "free" about 5× faster than testing
-        # every pair; a collision is then looked up pair by pair to report which.
-        self._broadphase = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(
-            robot.model, gm, self.geometry_data)
+        self._jaws = np.array([i in fingers for i in range(n_robot)])
+        jaw_object = [k for k, pair in enumerate(gm.collisionPairs) if kinds[k] == "object" and pair.first in fingers]
+        # A broad phase skips the far pairs: it answers "free" about 13× faster than testing every
+        # pair; a collision is then looked up pair by pair to report which. Sweep-and-prune (SSaP)
+        # takes 14 µs a configuration where the dynamic AABB tree took 25 (UR10 in the table scene,
+        # 14 robot geometries, 35 in all); coal's AABB-tree "array" manager missed collisions here.
+        # A second data and broad phase, without the jaw–object pairs, checks rows where the jaws
+        # may touch the object (`first_collision(..., touching=)`) in one query too.
+        self.geometry_data, self._broadphase = self._scene(margins, ())
+        self._touching = self._scene(margins, jaw_object)
+
+    def _scene(self, margins, inactive) -> tuple[pin.GeometryData, object]:
+        """A geometry data with the pairs' margins and the `inactive` pairs off, and its broad phase."""
+        gd = pin.GeometryData(self.geometry_model)
+        for request, m in zip(gd.collisionRequests, margins):
+            request.security_margin = m
+        for k in inactive:
+            gd.deactivateCollisionPair(k)
+        return gd, pin.BroadPhaseManager_SSaPCollisionManager(self.robot.model, self.geometry_model, gd)
 
     def check(self, q, width: float | None = None, first: bool = False) -> list[Collision]:
         """Colliding pairs of the robot at q (nq,), empty when free; at most one when `first`.
@@ -152,28 +165,35 @@ class CollisionChecker:
                              f"shape {q.shape}")
         if width is not None:
             q = robot.with_opening(q, min(width + self.jaw_gap, robot.max_opening))
-        gm, gd = self.geometry_model, self.geometry_data
-        found = []
-        if pin.computeCollisions(robot.model, self.data, self._broadphase, q, True) and \
-                pin.computeCollisions(robot.model, self.data, gm, gd, q, first):
+        found = self._colliding(self.geometry_data, q, first) if pin.computeCollisions(
+            robot.model, self.data, self._broadphase, q, True) else []
+        if not found and self.object_mesh is not None:
+            found = self._inside_object(self.geometry_data)
+        return found
+
+    def _colliding(self, gd: pin.GeometryData, q: np.ndarray, first: bool) -> list[Collision]:
+        """The active pairs of `gd` in collision at q, tested pair by pair (at most one when `first`)."""
+        gm, found = self.geometry_model, []
+        if pin.computeCollisions(self.robot.model, self.data, gm, gd, q, first):
             for k, result in enumerate(gd.collisionResults):
                 if result.isCollision():
                     pair = gm.collisionPairs[k]
-                    found.append(Collision(self.names[pair.first], self.names[pair.second],
-                                           self.kinds[k]))
+                    found.append(Collision(self.names[pair.first], self.names[pair.second], self.kinds[k]))
                     if first:
                         break
-        elif self.object_mesh is not None:
-            found = self._inside_object()
         return found
 
     def is_free(self, q, width: float | None = None) -> bool:
         """True when the robot at q collides with nothing (stops at the first collision)."""
         return not self.check(q, width, first=True)
 
-    def first_collision(self, Q, radii) -> tuple[int, Collision] | None:
+    def first_collision(self, Q, radii, touching=None) -> tuple[int, Collision] | None:
         """The first row of Q (k, nq) in collision and one colliding pair (as `check(q, first=True)`
         would report it), or None when every row is free; q's jaw joints are used as they are.
+
+        touching : (k,) bool or None — rows where the jaw geometries may touch the object (the end of
+        an approach, the jaws closing): their jaw–object pairs and the jaws' containment are not
+        tested there; everything else is.
 
         Every row goes through the broad phase, as in `check`. The containment test is vouched for
         instead where it cannot change: radii (nq,) m/rad (m/m for prismatic joints) bounds how far any
@@ -187,36 +207,39 @@ class CollisionChecker:
         if Q.ndim != 2 or Q.shape[1] != nq or not np.all(np.isfinite(Q)) or radii.shape != (nq,):
             raise InputError(f"Q must be (k, {nq}) finite configurations and radii ({nq},) for "
                              f"{self.robot.name!r}, got shapes {Q.shape} and {radii.shape}")
+        touching = np.zeros(len(Q), dtype=bool) if touching is None else np.asarray(touching, dtype=bool)
+        if touching.shape != (len(Q),):
+            raise InputError(f"touching must be ({len(Q)},) booleans, one per row of Q, got shape {touching.shape}")
         model = self.robot.model
         cum = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(Q, axis=0)) @ radii)])
         lo, hi = self.object_mesh.bounds if self.object_mesh is not None else (None, None)
         outside_until = len(Q) if lo is None else -1      # last row whose origins are vouched outside
         for i, q in enumerate(Q):
-            if pin.computeCollisions(model, self.data, self._broadphase, q, True):
-                hits = self.check(q, first=True)
+            gd, broadphase = self._touching if touching[i] else (self.geometry_data, self._broadphase)
+            if pin.computeCollisions(model, self.data, broadphase, q, True):
+                hits = self._colliding(gd, q, True)
                 if hits:
                     return i, hits[0]
             elif outside_until < i:
-                gap = _box_gap(self._origins(), lo, hi).min()
+                gap = _box_gap(self._origins(gd), lo, hi).min()
                 if gap > 0:
                     outside_until = int(np.searchsorted(cum, cum[i] + gap)) - 1
                 else:
-                    inside = self._inside_object()
+                    inside = self._inside_object(gd, skip_jaws=bool(touching[i]))
                     if inside:
                         return i, inside[0]
         return None
 
-    def _origins(self) -> np.ndarray:
-        """(n_robot, 3) world positions of the robot geometries' origins (as last placed)."""
-        base = np.array([self.geometry_data.oMg[i].translation for i in range(self._n_robot)])
+    def _origins(self, gd: pin.GeometryData) -> np.ndarray:
+        """(n_robot, 3) world positions of the robot geometries' origins (as last placed in `gd`)."""
+        base = np.array([gd.oMg[i].translation for i in range(self._n_robot)])
         return base @ self.oMbase[:3, :3].T + self.oMbase[:3, 3]
 
-    def _inside_object(self) -> list[Collision]:
-        placements = self.geometry_data.oMg
-        base = np.array([placements[i].translation for i in range(self._n_robot)])
-        points = base @ self.oMbase[:3, :3].T + self.oMbase[:3, 3]
+    def _inside_object(self, gd: pin.GeometryData, skip_jaws: bool = False) -> list[Collision]:
+        """Robot geometries (but the jaws, if `skip_jaws`) whose origin is inside the object."""
+        points = self._origins(gd)
         lo, hi = self.object_mesh.bounds
-        near = np.flatnonzero(np.all((points >= lo) & (points <= hi), axis=1))
+        near = np.flatnonzero(np.all((points >= lo) & (points <= hi), axis=1) & ~(skip_jaws & self._jaws))
         if near.size == 0:
             return []
         mesh = self.object_mesh

@@ -144,7 +144,7 @@ def test_reported_self_collision_is_a_real_contact():
         assert result.isCollision()
 
 
-@pytest.mark.parametrize("name", ["panda", "ur5"])
+@pytest.mark.parametrize("name", ["panda", "ur5", "ur10"])
 def test_broad_phase_answers_agree_with_testing_every_pair(name):
     r = robot(name)
     crate = trimesh.creation.box((0.4, 0.3, 0.25))
