@@ -14,6 +14,7 @@ bounds computed once per grid point (`_grid_cap`), not in a callback per run.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -87,16 +88,28 @@ def _topp(path, grid, vgrid, amax) -> np.ndarray:
     """(N + 1,) ṡ at the grid points from TOPP-RA, rest to rest, with joint velocity bounds vgrid
     (N + 1, nq) per grid point and accelerations amax (nq,)."""
     if np.all(vgrid == vgrid[0]):
-        velocity = constraint.JointVelocityConstraint(np.column_stack([-vgrid[0], vgrid[0]]))
+        velocity = _velocity(tuple(vgrid[0]))
     else:
         bounds = {float(s): np.column_stack([-v, v]) for s, v in zip(grid, vgrid)}
         velocity = constraint.JointVelocityConstraintVarying(lambda s: bounds[float(s)])
-    constraints = [velocity, constraint.JointAccelerationConstraint(np.column_stack([-amax, amax]))]
+    constraints = [velocity, _acceleration(tuple(amax))]
     instance = algo.TOPPRA(constraints, path, gridpoints=grid)
     _, sd, _ = instance.compute_parameterization(0.0, 0.0)
     if sd is None or not np.all(np.isfinite(sd)):
         raise NoPath("timing: TOPP-RA found no feasible time parametrisation of the path")
     return np.maximum(sd, 0.0)
+
+
+# toppra's constraints hold only their limits, but building one formats them as text (about 1 ms):
+# the same limits, met again for every segment of every plan, share one constraint.
+@functools.lru_cache(maxsize=64)
+def _velocity(vmax: tuple[float, ...]) -> constraint.JointVelocityConstraint:
+    return constraint.JointVelocityConstraint(np.column_stack([np.negative(vmax), vmax]))
+
+
+@functools.lru_cache(maxsize=64)
+def _acceleration(amax: tuple[float, ...]) -> constraint.JointAccelerationConstraint:
+    return constraint.JointAccelerationConstraint(np.column_stack([np.negative(amax), amax]))
 
 
 def _sample(path, grid, sd):
