@@ -72,15 +72,26 @@ def pose_from_xyz_rpy(position, rpy=(0.0, 0.0, 0.0)) -> np.ndarray:
     return M
 
 
+def cross(a, b) -> np.ndarray:
+    """a × b over the last axis (3,), broadcast: `np.cross`'s result, 3–4× faster (numpy 2's
+    `np.cross` costs ~37 µs on two 3-vectors)."""
+    a, b = np.broadcast_arrays(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+    out = np.empty(a.shape)
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
+
+
 def perpendicular_basis(axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Two unit vectors (..., 3) each, u and v = axes × u, perpendicular to unit `axes` (..., 3) and
     to each other (a right-handed frame u, v, axis up to order). u is axes × x̂, or axes × ŷ where
     the axis is within ~25° of x̂."""
     axes = np.asarray(axes, dtype=float)
     helper = np.where(np.abs(axes[..., :1]) < 0.9, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
-    u = np.cross(axes, helper)
+    u = cross(axes, helper)
     u /= np.linalg.norm(u, axis=-1, keepdims=True)
-    return u, np.cross(axes, u)
+    return u, cross(axes, u)
 
 
 def horizontal_unit(v, what: str, error: type[Exception] = InputError) -> np.ndarray:

@@ -47,7 +47,7 @@ import trimesh
 
 from cell.contact.hands import Hands, check_hands
 from cell.errors import GraspSettingsError, NoCandidates
-from cell.geometry import perpendicular_basis
+from cell.geometry import cross, perpendicular_basis
 from cell.settings import ContactSettings
 
 #: Narrowest jaw width accepted, m: thinner slivers are mesh artefacts, not graspable features.
@@ -244,7 +244,7 @@ def pad_coverage(mesh, cand: Candidates, jaws: Jaws, tolerance: float) -> np.nda
         return np.zeros((0, 2))
     s = np.linspace(-0.5, 0.5, k)[:, None, None]
     along = (s * jaws.pad_length * cand.approaches[None]).reshape(k, 1, n, 3)
-    across = (s * jaws.pad_width * np.cross(cand.approaches, cand.axes)[None]).reshape(1, k, n, 3)
+    across = (s * jaws.pad_width * cross(cand.approaches, cand.axes)[None]).reshape(1, k, n, 3)
     grid = (along + across).reshape(k * k, n, 3)                                  # (k², n, 3)
     half = 0.5 * cand.widths[:, None] * cand.axes
     entry = cand.points - half - PAD_STANDOFF * cand.axes

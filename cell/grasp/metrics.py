@@ -13,6 +13,7 @@ import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
 from cell.errors import InputError
+from cell.geometry import cross
 from cell.settings import LoadSettings
 
 #: The default post-grasp motions ([load].accel, ang_accel): written once, in cell.settings.
@@ -33,7 +34,7 @@ GEMM_ROWS = 1152
 def area(hands, points) -> np.ndarray:
     """Area of the triangle (left hand, right hand, point), m², (n,)."""
     h, p = _hands(hands), _points(points)
-    return 0.5 * np.linalg.norm(np.cross(h[1] - h[0], p - h[0]), axis=1)
+    return 0.5 * np.linalg.norm(cross(h[1] - h[0], p - h[0]), axis=1)
 
 
 def com_distance(hands, points, com) -> np.ndarray:
@@ -113,12 +114,12 @@ def _split(h, p, com, n_contacts=3):
     r = contacts - centroid[:, None]                                    # (n, 3, 3)
     M = (np.einsum("nij,nij->n", r, r)[:, None, None] * np.eye(3)
          - np.einsum("nci,ncj->nij", r, r))
-    adj = np.stack([np.cross(M[:, 1], M[:, 2]), np.cross(M[:, 2], M[:, 0]), np.cross(M[:, 0], M[:, 1])],
+    adj = np.stack([cross(M[:, 1], M[:, 2]), cross(M[:, 2], M[:, 0]), cross(M[:, 0], M[:, 1])],
                    axis=2)                                              # adjugate of symmetric M
     det = np.einsum("ni,ni->n", M[:, 0], adj[:, :, 0])
     edges = np.stack([contacts[:, 1] - contacts[:, 0], p - contacts[:, 0], p - contacts[:, 1]], axis=1)
     longest = np.einsum("nei,nei->ne", edges, edges).max(axis=1)
-    doubled_area = np.linalg.norm(np.cross(edges[:, 0], edges[:, 1]), axis=1)
+    doubled_area = np.linalg.norm(cross(edges[:, 0], edges[:, 1]), axis=1)
     collinear = doubled_area <= COLLINEAR_TOL * longest
     Minv = adj / np.where(collinear, 1.0, det)[:, None, None]
     skew_d = _skew(com - centroid)
@@ -167,13 +168,13 @@ def ferrari_canny(contacts, normals, com, *, mu=0.5, n_edges=8, torque_scale=Non
         raise InputError(f"contacts {c.shape} and normals {n.shape} must both be (n, c, 3)")
     r = c - np.asarray(com, dtype=float)
     scale = np.linalg.norm(r, axis=2).max(axis=1) if torque_scale is None else np.full(len(c), torque_scale)
-    t1 = np.cross(n, np.where(np.abs(n[..., :1]) < 0.9, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]))
+    t1 = cross(n, np.where(np.abs(n[..., :1]) < 0.9, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]))
     t1 /= np.linalg.norm(t1, axis=2, keepdims=True)
-    t2 = np.cross(n, t1)
+    t2 = cross(n, t1)
     angle = 2 * np.pi * np.arange(n_edges) / n_edges
     f = (-n[:, :, None] + mu * (np.cos(angle)[None, None, :, None] * t1[:, :, None]
                                + np.sin(angle)[None, None, :, None] * t2[:, :, None]))   # (n, c, e, 3)
-    tau = np.cross(r[:, :, None], f) / scale[:, None, None, None]
+    tau = cross(r[:, :, None], f) / scale[:, None, None, None]
     wrenches = np.concatenate([f, tau], axis=3).reshape(len(c), -1, 6)
     return np.array([_hull_epsilon(w) for w in wrenches])
 

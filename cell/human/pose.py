@@ -27,7 +27,7 @@ import numpy as np
 import pinocchio as pin
 
 from cell.errors import HandsError, SettingsError
-from cell.geometry import frozen, horizontal_unit
+from cell.geometry import cross, frozen, horizontal_unit
 from cell.human.clearance import BodyCapsules, Obstacle, body_capsules, distances, inside, joint_placements
 from cell.human.clearance import obstacle as _obstacle
 from cell.human.model import MODEL_STATURE, HumanModel, human_model
@@ -151,7 +151,7 @@ def pose_person(hands, toward_person, *, settings: HumanSettings = DEFAULT_SETTI
     _check_hold(body, solver, hands, float(floor_z))
 
     forward = -t
-    R = np.column_stack([forward, [0.0, 0.0, 1.0], np.cross(forward, [0.0, 0.0, 1.0])])
+    R = np.column_stack([forward, [0.0, 0.0, 1.0], cross(forward, [0.0, 0.0, 1.0])])
     mid = hands.mean(axis=0)
     base = np.array([mid[0], mid[1], floor_z + body.pelvis_height])
     data = pin.Data(body.model)

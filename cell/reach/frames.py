@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cell.errors import InputError
+from cell.geometry import cross
 from cell.settings import ReachSettings
 
 #: The defaults of [reach] (n_rotations, max_tilt, pregrasp): written once, in cell.settings.
@@ -69,11 +70,11 @@ def grasp_frames(points, axes, approaches, *, closing_axis=(0.0, 1.0, 0.0),
     a = _unit("approaches (perpendicular to the closing axis)", a)
     tilts, flipped = _schedule(n_rotations, max_tilt, flip)
     # Rotating the approach by θ about c (Rodrigues, a ⟂ c): a cos θ + (c × a) sin θ.
-    b = np.cross(c, a)
+    b = cross(c, a)
     cos, sin = np.cos(tilts)[None, :, None], np.sin(tilts)[None, :, None]
     a_k = cos * a[:, None] + sin * b[:, None]                           # (n, r, 3)
     c_k = np.where(flipped[None, :, None], -c[:, None], c[:, None])     # (n, r, 3)
-    world = np.stack([c_k, a_k, np.cross(c_k, a_k)], axis=-1)           # (n, r, 3, 3), columns
+    world = np.stack([c_k, a_k, cross(c_k, a_k)], axis=-1)           # (n, r, 3, 3), columns
     n, r = len(points), len(tilts)
     oMtcp = np.zeros((n, r, 4, 4))
     oMtcp[..., :3, :3] = world @ tcp.T
@@ -101,7 +102,7 @@ def _tcp_basis(closing_axis, approach_axis) -> np.ndarray:
     if ct.shape != (3,) or at.shape != (3,) or abs(ct @ at) > 1e-9 or \
             not np.allclose([ct @ ct, at @ at], 1.0):
         raise InputError(f"closing_axis {ct} and approach_axis {at} must be orthogonal unit 3-vectors")
-    return np.stack([ct, at, np.cross(ct, at)], axis=1)
+    return np.stack([ct, at, cross(ct, at)], axis=1)
 
 
 def _rows(name: str, a) -> np.ndarray:

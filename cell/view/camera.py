@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cell.errors import SceneError
+from cell.geometry import cross
 
 DEFAULT_FOV = math.radians(40.0)
 """rad, vertical field of view of snapshots (meshcat's own default is 75°, a wide angle)."""
@@ -46,11 +47,11 @@ class Camera:
     def axes(self) -> np.ndarray:
         """(3, 3) rotation worldRcamera, columns = image right, image up, backward (OpenGL camera)."""
         back = (self.position - self.target) / np.linalg.norm(self.position - self.target)
-        right = np.cross([0.0, 0.0, 1.0], back)
+        right = cross([0.0, 0.0, 1.0], back)
         if np.linalg.norm(right) < 1e-9:  # looking straight down or up: three.js keeps world +y up
-            right = np.cross([0.0, 1.0, 0.0], back)
+            right = cross([0.0, 1.0, 0.0], back)
         right /= np.linalg.norm(right)
-        return np.column_stack([right, np.cross(back, right), back])
+        return np.column_stack([right, cross(back, right), back])
 
     def project(self, points, size) -> np.ndarray:
         """(n, 2) pixel coordinates (u right, v down) of `points` (n, 3) m, world, in a `size` image;

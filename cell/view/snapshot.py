@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from cell.errors import SceneError
+from cell.geometry import cross
 from cell.view.browser import Browser
 from cell.view.camera import Camera, camera_for, set_camera
 from cell.view.scene import Scene, draw_scene, scene_from_plan
@@ -54,7 +55,7 @@ def default_camera(scene: Scene, size=DEFAULT_SIZE) -> Camera:
     across = np.array([person[0] - robot[0], person[1] - robot[1], 0.0])
     if np.linalg.norm(across) < 1e-6:
         across = np.array([1.0, 0.0, 0.0])
-    side = np.cross([0.0, 0.0, 1.0], across / np.linalg.norm(across))
+    side = cross([0.0, 0.0, 1.0], across / np.linalg.norm(across))
     return camera_for(scene.points(), view_direction=side + [0.0, 0.0, ELEVATION], size=size)
 
 
@@ -66,7 +67,7 @@ def grasp_camera(scene: Scene, size=DEFAULT_SIZE) -> Camera:
         raise SceneError("the grasp view needs a scene with a robot and a tcp_pose (a GraspPlan's scene)")
     R, tcp = scene.tcp_pose[:3, :3], scene.tcp_pose[:3, 3]
     closing, approach = R @ scene.robot.closing_axis, R @ scene.robot.approach_axis
-    side = np.cross(closing, approach)
+    side = cross(closing, approach)
     side = side if side @ (tcp - scene.base_pose[:3, 3]) >= 0 else -side     # away from the robot's base
     corners = tcp + GRASP_HALF_WIDTH * np.vstack([np.eye(3), -np.eye(3)])
     return camera_for(corners, view_direction=side + np.array([0.0, 0.0, 0.3]), size=size)
