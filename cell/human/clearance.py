@@ -18,7 +18,7 @@ import pinocchio as pin
 import trimesh
 
 from cell.errors import MeshError
-from cell.reach.collision import WINDING_FACES, _bvh, _capsule, winding_number
+from cell.reach.collision import WINDING_FACES, _bvh, capsule, winding_number
 
 
 @dataclass(frozen=True, eq=False)
@@ -59,7 +59,7 @@ def obstacle(mesh) -> Obstacle:
 def body_capsules(body) -> BodyCapsules:
     """The `BodyCapsules` of a `cell.human.model.HumanModel` (every capsule but the hands'; cached)."""
     kept = [c for c in body.capsules if c.region != "hands"]
-    shapes, frames = zip(*(_capsule(np.asarray(c.a), np.asarray(c.b), c.radius) for c in kept))
+    shapes, frames = zip(*(capsule(np.asarray(c.a), np.asarray(c.b), c.radius) for c in kept))
     return BodyCapsules(joints=np.array([c.joint for c in kept]), names=tuple(c.name for c in kept),
                         shapes=shapes, jMc=np.array([M.homogeneous for M in frames]),
                         reach=np.array([0.5 * np.linalg.norm(c.b - c.a) + c.radius for c in kept]))

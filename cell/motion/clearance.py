@@ -16,10 +16,10 @@ capsule) triple, each never above the next:
 
 Any answer d at a sample also bounds the same geometry and capsule at a sample its own link-step
 bound Δ away from below (d − Δ). Triples are refined in increasing order of their bound until it
-exceeds the smallest exact distance found less `TOLERANCE`; the answer is the smaller of that
-distance and the bounds of the triples left unrefined: never above the exact minimum over the
-samples, at most `TOLERANCE` below. Distances are between surfaces; 0 means touching or intersecting.
-Base frame q, world frame geometry.
+exceeds the smallest exact distance d found less `tolerance(d)` = max(`TOLERANCE`, `RELATIVE`·d); the
+answer is the smaller of that distance and the bounds of the triples left unrefined: never above the
+exact minimum over the samples, at most `tolerance` below it. Distances are between surfaces; 0 means
+touching or intersecting. Base frame q, world frame geometry.
 """
 
 from __future__ import annotations
@@ -32,6 +32,7 @@ import numpy as np
 import pinocchio as pin
 
 from cell.motion.sweep import geometry_radii
+from cell.reach.collision import capsule
 from cell.reach.robots import Robot
 
 #: m, link-step bound between two anchor samples of the bounding-sphere bound.
@@ -39,6 +40,9 @@ ANCHOR = 0.04
 #: m, the answer may be this much below the exact minimum over the samples (never above it): the
 #: default `[motion].link_step`, the resolution of the samples themselves.
 TOLERANCE = 0.01
+#: The answer may also be this fraction of itself below: 1 cm up to 0.2 m, 5 cm at 1 m (the
+#: clearance matters most where it is small; far from the body, a few centimetres change nothing).
+RELATIVE = 0.05
 #: Sorted triples taken at a time, dropping those an answer has raised since (fewer Python steps).
 CHUNK = 32
 
@@ -77,6 +81,11 @@ def enclosing_capsules(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
     return np.array(ends), np.array(radii)
 
 
+def tolerance(d: float) -> float:
+    """m, how far below the exact minimum d (m) over the samples an answer may lie."""
+    return max(TOLERANCE, RELATIVE * d)
+
+
 def clearances(robot: Robot, oMbase: np.ndarray, Q: np.ndarray, parts) -> dict[str, float]:
     """region → smallest robot–region distance over the rows of Q (k, nq), m; {} without parts."""
     if not parts:
@@ -88,6 +97,8 @@ def clearances(robot: Robot, oMbase: np.ndarray, Q: np.ndarray, parts) -> dict[s
     jMg = np.array([g.placement.homogeneous for g in gm.geometryObjects])               # (G, 4, 4)
     ends, around = enclosing_capsules(robot)                                            # (G, 2, 3), (G,)
     data = model.createData()
+    regions = {region: np.flatnonzero([p.region == region for p in parts]) for region in dict.fromkeys(
+        p.region for p in parts)}
 
     per = np.concatenate([np.zeros((1, gm.ngeoms)), np.cumsum(np.abs(np.diff(Q, axis=0)) @ geometry_radii(robot).T,
                                                                axis=0)])             # (k, G) per geometry
@@ -101,13 +112,9 @@ def clearances(robot: Robot, oMbase: np.ndarray, Q: np.ndarray, parts) -> dict[s
     a = np.array([p.a for p in parts], dtype=float)
     b = np.array([p.b for p in parts], dtype=float)
     r = np.array([p.radius for p in parts], dtype=float)
-    bound = _segments_distance(seg[:, :, None, 0], seg[:, :, None, 1], a, b) - around[None, :, None] - r  # (E, G, P)
-    right = np.minimum(np.searchsorted(anchors, np.arange(len(Q))), len(anchors) - 1)
-    left = np.where(anchors[right] == np.arange(len(Q)), right, np.maximum(right - 1, 0))
-    lower = np.maximum(bound[left] - np.abs(per - per[anchors[left]])[..., None],
-                       bound[right] - np.abs(per[anchors[right]] - per)[..., None])      # (k, G, P)
-
-    capsules = [_capsule(p) for p in parts]
+    capsules = [(shape, coal.Transform3s(oMc.rotation, oMc.translation))
+                for shape, oMc in (capsule(np.asarray(p.a, dtype=float), np.asarray(p.b, dtype=float), p.radius)
+                                   for p in parts)]
     request, placed = coal.DistanceRequest(), [-1]
 
     def distance(i: int, g: int, p: int, exact: bool) -> float:
@@ -121,22 +128,50 @@ def clearances(robot: Robot, oMbase: np.ndarray, Q: np.ndarray, parts) -> dict[s
                           request, coal.DistanceResult())
         return max(float(d), 0.0)
 
-    out = {}
-    for region in dict.fromkeys(p.region for p in parts):
-        cols = np.flatnonzero([p.region == region for p in parts])
-        out[region] = _smallest(lower[..., cols], per, [h is None for h in hull],
-                                lambda i, g, c, exact, cols=cols: distance(i, g, int(cols[c]), exact))
-    return out
+    # The capsules' bounding spheres first, (E, G, P); the capsules' own distance only where a sphere
+    # comes within reach of its region's first exact answer (which bounds the minimum from above),
+    # less the link-step bound to the anchors on either side: beyond it no sample between can be
+    # the minimum, and the sphere's bound does.
+    centre, half = seg.mean(axis=2), 0.5 * np.linalg.norm(ends[:, 1] - ends[:, 0], axis=1)
+    ab = b - a
+    t = np.clip(((centre[:, :, None] - a) * ab).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-18), 0.0, 1.0)
+    bound = (np.linalg.norm(centre[:, :, None] - (a + t[..., None] * ab), axis=-1)
+             - (half + around)[None, :, None] - r)
+
+    upper, first = np.empty(len(parts)), {}
+    for region, cols in regions.items():
+        e, g, c = np.unravel_index(int(np.argmin(bound[..., cols])), (len(anchors), gm.ngeoms, len(cols)))
+        first[region] = int(anchors[e]), int(g), int(c)
+        upper[cols] = distance(int(anchors[e]), int(g), int(cols[c]), True)
+    step = np.abs(np.diff(per[anchors], axis=0))                                         # (E - 1, G)
+    reach = np.maximum(np.vstack([step, step[-1:]]), np.vstack([step[:1], step]))          # (E, G)
+    e, g, p = np.nonzero(bound < upper + reach[..., None])
+    bound[e, g, p] = _segments_distance(seg[e, g, 0], seg[e, g, 1], a[p], b[p]) - around[g] - r[p]
+    right = np.minimum(np.searchsorted(anchors, np.arange(len(Q))), len(anchors) - 1)
+    left = np.where(anchors[right] == np.arange(len(Q)), right, np.maximum(right - 1, 0))
+    lower = np.maximum(bound[left] - np.abs(per - per[anchors[left]])[..., None],
+                       bound[right] - np.abs(per[anchors[right]] - per)[..., None])      # (k, G, P)
+
+    return {region: _smallest(lower[..., cols], per, [h is None for h in hull],
+                              lambda i, g, c, exact, cols=cols: distance(i, g, int(cols[c]), exact),
+                              first[region], float(upper[cols[0]])) for region, cols in regions.items()}
 
 
-def _smallest(bounds: np.ndarray, per: np.ndarray, convex: list[bool], distance) -> float:
+def _smallest(bounds: np.ndarray, per: np.ndarray, convex: list[bool], distance, first: tuple[int, int, int],
+              best: float) -> float:
     """The least distance of the module docstring over one region's triples, m.
 
     bounds : (k, G, C) lower bounds by sample, geometry and capsule; per : (k, G) cumulative
     link-step bound of each geometry (m); convex : (G,) the geometry is its own hull;
-    distance(i, g, c, exact) → m, the hull's (exact False) or the mesh's distance."""
+    distance(i, g, c, exact) → m, the hull's (exact False) or the mesh's distance; best : m, the
+    exact distance of the triple `first` (i, g, c): an upper bound of the answer."""
     shape = bounds.shape
     flat = bounds.ravel().copy()
+
+    def cut(best: float) -> float:
+        """A triple bounded at or above this cannot change the answer (increasing in `best`)."""
+        return best - tolerance(best)
+
     stride = shape[1] * shape[2]                        # flat index of (i, g, c): i·stride + g·C + c
 
     def answered(f: int, d: float) -> None:
@@ -148,12 +183,12 @@ def _smallest(bounds: np.ndarray, per: np.ndarray, convex: list[bool], distance)
         flat[f] = np.inf
 
     def triple(f: int) -> tuple[int, int, int]:
-        return tuple(int(v) for v in np.unravel_index(f, shape))
+        i, gc = divmod(f, stride)
+        return i, gc // shape[2], gc % shape[2]
 
-    first = int(np.argmin(flat))                        # a first answer to prune by
-    best = distance(*triple(first), True)
-    answered(first, best)
-    near = flat < best - TOLERANCE
+    i, g, c = first
+    answered((i * shape[1] + g) * shape[2] + c, best)
+    near = flat < cut(best)
     floor = float(flat[~near].min(initial=np.inf))      # the least bound left unrefined
     order = np.flatnonzero(near)
     order = order[np.argsort(flat[order], kind="stable")]
@@ -163,7 +198,7 @@ def _smallest(bounds: np.ndarray, per: np.ndarray, convex: list[bool], distance)
     while True:
         low = sorted_bounds[k] if k < len(order) else np.inf           # ≤ every bound from k on
         top = heap[0][0] if heap else np.inf
-        if min(low, top) >= best - TOLERANCE:
+        if min(low, top) >= cut(best):
             return float(max(min(best, floor, low, top), 0.0))
         if top < low:                                   # a hull bound first: the mesh's answer
             _, f = heapq.heappop(heap)
@@ -174,14 +209,14 @@ def _smallest(bounds: np.ndarray, per: np.ndarray, convex: list[bool], distance)
         start = k
         chunk = order[k:k + CHUNK]                      # the next sorted triples, as raised since
         k += len(chunk)
-        live = flat[chunk] < best - TOLERANCE
+        live = flat[chunk] < cut(best)
         floor = min(floor, float(flat[chunk[~live]].min(initial=np.inf)))
         for j in np.flatnonzero(live).tolist():
             if heap and heap[0][0] < sorted_bounds[start + j]:
                 k = start + j                           # a hull bound is lower: the mesh first
                 break
             f = int(chunk[j])
-            if not flat[f] < best - TOLERANCE:          # raised by an answer in this chunk
+            if not flat[f] < cut(best):          # raised by an answer in this chunk
                 floor = min(floor, float(flat[f]))
                 continue
             i, g, c = triple(f)
@@ -189,7 +224,7 @@ def _smallest(bounds: np.ndarray, per: np.ndarray, convex: list[bool], distance)
             answered(f, d)                              # a hull answer bounds the mesh's too
             if convex[g]:
                 best = min(best, d)
-            elif d >= best - TOLERANCE:
+            elif d >= cut(best):
                 floor = min(floor, d)
             else:
                 flat[f] = d
@@ -215,16 +250,3 @@ def _segments_distance(p0: np.ndarray, p1: np.ndarray, q0: np.ndarray, q1: np.nd
     s = np.where(a > tiny, s, 0.0)                        # p a point: t alone
     t = np.where(a > tiny, t, np.clip(f / e_, 0, 1))
     return np.linalg.norm(w + s[..., None] * d1 - t[..., None] * d2, axis=-1)
-
-
-def _capsule(part):
-    a, b = np.asarray(part.a, dtype=float), np.asarray(part.b, dtype=float)
-    axis = b - a
-    length = float(np.linalg.norm(axis))
-    centre = 0.5 * (a + b)
-    if length < 1e-9:
-        return coal.Sphere(part.radius), coal.Transform3s(np.eye(3), centre)
-    z = axis / length
-    x = np.cross(z, [1.0, 0.0, 0.0] if abs(z[0]) < 0.9 else [0.0, 1.0, 0.0])
-    x /= np.linalg.norm(x)
-    return coal.Capsule(part.radius, length), coal.Transform3s(np.column_stack([x, np.cross(z, x), z]), centre)

@@ -13,6 +13,8 @@ joint-wise total variation is |Δq_j| (`sweep`). Base frame, m, rad.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pinocchio as pin
 
@@ -24,9 +26,10 @@ def link_radii(robot: Robot) -> np.ndarray:
     return geometry_radii(robot).max(axis=0)
 
 
+@functools.lru_cache(maxsize=16)
 def geometry_radii(robot: Robot) -> np.ndarray:
     """(n_geometries, nq) the same bound for each geometry of `robot.collision_model` on its own (0 for
-    the joints it does not hang from)."""
+    the joints it does not hang from). Computed once a robot (read-only)."""
     out = []
     for g in robot.collision_model.geometryObjects:
         g.geometry.computeLocalAABB()
@@ -34,7 +37,9 @@ def geometry_radii(robot: Robot) -> np.ndarray:
         out.append(_radii(robot.model, g.parentJoint, max(
             float(np.linalg.norm(centre)) + float(g.geometry.aabb_radius),
             float(np.linalg.norm(g.placement.translation)))))
-    return np.array(out)
+    out = np.array(out)
+    out.flags.writeable = False
+    return out
 
 
 def frame_radii(robot: Robot, frame_id: int) -> np.ndarray:

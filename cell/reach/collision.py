@@ -40,7 +40,7 @@ import pinocchio as pin
 import trimesh
 
 from cell.errors import InputError
-from cell.geometry import as_rigid
+from cell.geometry import as_rigid, cross
 from cell.reach.robots import Robot, check_base_pose
 from cell.settings import ReachSettings
 
@@ -123,7 +123,7 @@ class CollisionChecker:
             add(object_name, _bvh(object_mesh), pin.SE3.Identity(), "object")
             self.object_mesh = object_mesh if object_mesh.is_watertight else None
         for part in person.parts if person is not None else ():
-            add(part.name, *_capsule(part.a, part.b, part.radius), "human")
+            add(part.name, *capsule(part.a, part.b, part.radius), "human")
         for box in obstacles:
             add(box.name, coal.Box(*np.asarray(box.size, dtype=float)), pin.SE3(
                 np.asarray(box.pose, dtype=float)), "obstacle")
@@ -280,13 +280,13 @@ def _bvh(mesh: trimesh.Trimesh) -> coal.BVHModelOBBRSS:
     return bvh
 
 
-def _capsule(a: np.ndarray, b: np.ndarray, radius: float):
-    """A coal capsule (or sphere) from a to b, world frame → (geometry, oMgeom)."""
+def capsule(a: np.ndarray, b: np.ndarray, radius: float) -> tuple[coal.ShapeBase, pin.SE3]:
+    """A coal capsule (or sphere) from a to b (3,) m, world frame, of `radius` m → (geometry, oMgeom)."""
     axis = b - a
     length = float(np.linalg.norm(axis))
     if length < 1e-9:
         return coal.Sphere(radius), pin.SE3(np.eye(3), 0.5 * (a + b))
     z = axis / length
-    x = np.cross(z, [1.0, 0.0, 0.0] if abs(z[0]) < 0.9 else [0.0, 1.0, 0.0])
+    x = cross(z, [1.0, 0.0, 0.0] if abs(z[0]) < 0.9 else [0.0, 1.0, 0.0])
     x /= np.linalg.norm(x)
-    return coal.Capsule(radius, length), pin.SE3(np.column_stack([x, np.cross(z, x), z]), 0.5 * (a + b))
+    return coal.Capsule(radius, length), pin.SE3(np.column_stack([x, cross(z, x), z]), 0.5 * (a + b))

@@ -6,7 +6,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from cell.motion.clearance import TOLERANCE, clearances, enclosing_capsules, hulls
+from cell.motion.clearance import clearances, enclosing_capsules, hulls, tolerance
 from cell.reach.robots import robot
 
 
@@ -74,4 +74,4 @@ def test_clearances_match_every_triple_tested_with_coal(planned, scenario):
                 own[p.region] = min(own.get(p.region, np.inf), d)
     assert set(got) == set(own)
     for region, d in own.items():
-        assert d - TOLERANCE - 1e-9 <= got[region] <= d + 1e-9, region
+        assert d - tolerance(d) - 1e-9 <= got[region] <= d + 1e-9, region

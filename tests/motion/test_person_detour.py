@@ -19,7 +19,7 @@ import pytest
 import cell
 from cell.human import BodyPart
 from cell.motion import plan_motion
-from cell.motion.clearance import TOLERANCE
+from cell.motion.clearance import tolerance
 from cell.motion.sweep import densify, link_radii
 from cell.reach import ik
 from cell.reach.collision import Box, CollisionChecker
@@ -136,8 +136,8 @@ def test_clearance_matches_own_distances():
             own[p.region] = min(own.get(p.region, np.inf), max(d, 0.0))
     assert set(m.clearance) == set(own)
     for region, d in own.items():
-        assert d - TOLERANCE - 1e-9 <= m.clearance[region] <= d + 1e-9, region
-        assert m.clearance[region] > MARGIN - TOLERANCE
+        assert d - tolerance(d) - 1e-9 <= m.clearance[region] <= d + 1e-9, region
+        assert m.clearance[region] > MARGIN - tolerance(MARGIN)
 
 
 if __name__ == "__main__":
