@@ -2,7 +2,9 @@
 the TCP speed capped near the person; then sampled so that no robot point moves more than a step.
 
 The path is toppra's cubic spline through the waypoints, over their cumulative joint-space chord
-length. TOPP-RA holds the limits at its grid points only; the trajectory is therefore sampled every
+length; a straight segment (two waypoints) away from the person is timed in closed form instead
+(`_straight`: the same time-optimal answer, sampled at equal link-step intervals). TOPP-RA holds
+the limits at its grid points only; the trajectory is therefore sampled every
 `FINE` s and, when a velocity or an acceleration is exceeded between grid points, the joint limits
 are scaled down by the worst ratio (plus `SLACK`), when the TCP cap is, the capped bounds alone (all
 bounds from the third run on: the excess may lie between grid points the cap does not reach); and it
@@ -25,6 +27,7 @@ import toppra.algorithm as algo
 import toppra.constraint as constraint
 
 from cell.errors import NoPath
+from cell.motion.sweep import sweep
 from cell.reach.robots import Robot
 
 #: s, the resampling period of the limit check and of the link-step selection.
@@ -63,6 +66,11 @@ def time_path(robot: Robot, Q: np.ndarray, *, vmax: np.ndarray, amax: np.ndarray
     chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(Q, axis=0), axis=1))])
     keep = np.concatenate([[True], np.diff(chord) > 1e-12])
     Q, chord = Q[keep], chord[keep]
+    if len(Q) == 2:
+        s = np.linspace(0.0, 1.0, max(1, int(np.ceil(sweep(radii, Q)[0] / step))) + 1)
+        q = Q[0] + s[:, None] * (Q[1] - Q[0])
+        if tcp_cap is None or not np.any(tcp_cap(q)):
+            return _straight(Q, s, vmax / (1 + SLACK), amax / (1 + SLACK))
     path = toppra.SplineInterpolator(chord / chord[-1], Q)
     grid = np.linspace(0.0, 1.0, max(MIN_GRID, GRID_PER_KNOT * (len(Q) - 1)) + 1)
     cap = _grid_cap(robot, path, grid, tcp_cap, speed)
@@ -82,6 +90,26 @@ def time_path(robot: Robot, Q: np.ndarray, *, vmax: np.ndarray, amax: np.ndarray
         if joints > 1.0:
             scale /= joints * (1 + SLACK)
     raise NoPath(f"timing: limits still exceeded between TOPP-RA grid points after {RETRIES} rescalings")
+
+
+def _straight(Q: np.ndarray, s: np.ndarray, vmax: np.ndarray, amax: np.ndarray) -> Timed:
+    """The straight joint segment Q[0] → Q[1] (2, nq) timed rest to rest at its fastest (TOPP-RA's
+    answer in closed form): q = Q[0] + s·Δ, s accelerated at the largest rate every joint allows,
+    cruising at the largest common speed, braking; sampled at the path parameters s (k,) in [0, 1]."""
+    d = Q[1] - Q[0]
+    moving = np.abs(d) > 1e-12
+    v = float(np.min(vmax[moving] / np.abs(d[moving])))          # 1/s, top ṡ
+    a = float(np.min(amax[moving] / np.abs(d[moving])))          # 1/s², top s̈
+    ramp = min(v / a, np.sqrt(1.0 / a))                          # s, accelerating (triangle if shorter)
+    top = a * ramp                                               # ṡ reached
+    edge = 0.5 * a * ramp ** 2                                   # s covered while accelerating
+    duration = 2 * ramp + (1.0 - 2 * edge) / top
+    back = np.maximum(1.0 - s, 0.0)
+    t = np.where(s <= edge, np.sqrt(2 * s / a),
+                 np.where(s < 1.0 - edge, ramp + (s - edge) / top, duration - np.sqrt(2 * back / a)))
+    sd = np.where(s <= edge, a * t, np.where(s < 1.0 - edge, top, a * (duration - t)))
+    t[-1], sd[[0, -1]] = duration, 0.0
+    return Timed(t, Q[0] + s[:, None] * d, sd[:, None] * d, float(duration))
 
 
 def _topp(path, grid, vgrid, amax) -> np.ndarray:
