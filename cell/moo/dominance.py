@@ -217,12 +217,18 @@ def crowding_truncate(F, excess: int) -> np.ndarray:
     crowding distances recomputed after each removal ("remove one, recompute"), so the survivors
     stay evenly spread: removal by one-shot crowding opens gaps where neighbours go together.
     A removal changes only its neighbours' distances (the ends, +inf, stay), which `_remove_one_by_one`
-    updates in a heap; once every remaining row is an end, the distances are recomputed in full.
+    updates; once every remaining row is an end, the distances are recomputed in full.
     """
-    F = as_objectives(F)
+    return truncate_with_crowding(as_objectives(F), excess)[0]
+
+
+def truncate_with_crowding(F: np.ndarray, excess: int) -> tuple[np.ndarray, np.ndarray | None]:
+    """`crowding_truncate` of a checked F (`as_objectives`), and the crowding distances (k − excess,)
+    of the rows kept, exactly `crowding_distance(F[kept])`, when the removal computed them (None
+    otherwise: nothing or only +inf rows and copies removed, or ends only left at the last)."""
     n = len(F)
     if excess <= 0:
-        return np.arange(n)
+        return np.arange(n), None
     alive = np.ones(n, dtype=bool)
     finite = _finite_rows(F)
     G = _finite_or_zero(F)
@@ -237,30 +243,38 @@ def crowding_truncate(F, excess: int) -> np.ndarray:
         alive[gone] = False
         excess -= gone.size
     m = len(C)
-    if excess > 0 and first:
+    if excess <= 0:
+        return np.flatnonzero(alive), None
+    if first:
         ix = ix[alive[ix]].reshape(m, -1)
-    if excess > 0:
-        excess -= _remove_one_by_one(C, ix, alive, excess)
+    removed, dist = _remove_one_by_one(C, ix, alive, excess)
+    excess -= removed
+    if excess <= 0:
+        kept = np.flatnonzero(alive)
+        return kept, np.array(dist)[kept]
     while excess > 0:  # only ends (+inf) left: each removal moves an end, so recompute in full
         ix = ix[alive[ix]].reshape(m, -1)
         cd = _crowding(_sorted(C, ix), ix, n)
         rows = ix[0]
         alive[rows[np.argmin(cd[rows])]] = False
         excess -= 1
-    return np.flatnonzero(alive)
+    return np.flatnonzero(alive), None
 
 
-def _remove_one_by_one(C: np.ndarray, ix: np.ndarray, alive: np.ndarray, excess: int) -> int:
+def _remove_one_by_one(C: np.ndarray, ix: np.ndarray, alive: np.ndarray, excess: int) -> tuple[int, list]:
     """Remove up to `excess` rows (in `alive`, in place) one at a time, least crowded first, while
-    the least crowded is finite; returns how many went.
+    the least crowded is finite; returns how many went and every row's crowding distance (a list
+    (n,), exact for the rows left; 0 for rows not in ix).
 
     C : (m, n) C-contiguous objectives; ix : (m, k) the alive rows in each objective's order. The
     m orders are laid end to end, place j·k + p holding objective j's p-th row, as one doubly linked
     list (an objective's ends are +inf and never go, so no link crosses from one to the next); a
     removal unlinks the row in each objective and recomputes its neighbours' distances from their
-    new neighbours (the same sum in the same order as `_crowding`); a heap of (distance, place in
-    f1 order, row), stale entries skipped, gives the next. Plain Python: a removal costs a few
-    microseconds where a numpy recomputation costs tens.
+    new neighbours (the same sum in the same order as `_crowding`). The next row to go is the least
+    of two queues by (distance, place in f1 order): the rows by their first distance (sorted once by
+    numpy, entries whose distance changed skipped) and a heap of the changed distances (stale
+    entries skipped). Plain Python: a removal costs a few microseconds where a numpy recomputation
+    costs tens.
     """
     m, k = ix.shape
     n = C.shape[1]
@@ -268,31 +282,38 @@ def _remove_one_by_one(C: np.ndarray, ix: np.ndarray, alive: np.ndarray, excess:
     cd = _crowding(S, ix, n)
     span = S[:, -1] - S[:, 0]
     span[span <= 0] = np.inf
-    where = np.empty(m * n, dtype=np.intp)  # where[j·n + row]: the row's place in objective j
-    where[(ix + n * np.arange(m)[:, None]).ravel()] = np.arange(m * k)
-    where = where.tolist()
-    value, row_at, scale = S.ravel().tolist(), ix.ravel().tolist(), np.repeat(span, k).tolist()
+    at = np.empty((n, m), dtype=np.intp)  # at[row]: the row's places, j·k + p in objective j
+    at[ix, np.arange(m)[:, None]] = np.arange(m * k).reshape(m, k)
+    first = ix[0][np.argsort(cd[ix[0]], kind="stable")]  # by (distance, place in f1 order)
+    places, value, row_at = at.tolist(), S.ravel().tolist(), ix.ravel().tolist()
+    scale = np.repeat(span, k).tolist()
     prv, nxt = list(range(-1, m * k - 1)), list(range(1, m * k + 1))
     dist = cd.tolist()
-    heap = [(dist[i], p, i) for p, i in enumerate(row_at[:k])]
-    heapq.heapify(heap)
+    queue = first.tolist()
+    start = cd[first].tolist()
+    heap = []
     inf = math.inf
-    offsets = range(0, m * n, n)
     gone = []
     dead = [False] * n
+    q = 0
     while len(gone) < excess:
-        d, _, i = heap[0]
-        if dead[i] or d != dist[i]:
+        while q < k and (dead[queue[q]] or dist[queue[q]] != start[q]):
+            q += 1  # gone, or its distance changed (then it is in the heap)
+        while heap and (dead[heap[0][2]] or heap[0][0] != dist[heap[0][2]]):
             heapq.heappop(heap)  # stale
-            continue
+        if heap and (q == k or heap[0] < (start[q], places[queue[q]][0], queue[q])):
+            d, _, i = heapq.heappop(heap)
+        elif q < k:
+            i, d = queue[q], start[q]
+            q += 1
+        else:
+            break
         if d == inf:
             break
-        heapq.heappop(heap)
         dead[i] = True
         gone.append(i)
         touched = set()
-        for o in offsets:
-            p = where[o + i]
+        for p in places[i]:
             a, b = prv[p], nxt[p]
             nxt[a] = b
             prv[b] = a
@@ -302,11 +323,10 @@ def _remove_one_by_one(C: np.ndarray, ix: np.ndarray, alive: np.ndarray, excess:
             if dist[t] == inf:
                 continue
             d = 0.0
-            for o in offsets:
-                p = where[o + t]
+            for p in places[t]:
                 d += (value[nxt[p]] - value[prv[p]]) / scale[p]
             if d != dist[t]:
                 dist[t] = d
-                heapq.heappush(heap, (d, where[t], t))
+                heapq.heappush(heap, (d, places[t][0], t))
     alive[gone] = False
-    return len(gone)
+    return len(gone), dist

@@ -137,3 +137,23 @@ def test_crowding_truncate_is_the_one_by_one_rule(n_obj, seed):
     for F in (front, with_copies, X, ties):
         for excess in (1, 5, 23, len(F) - 3):
             np.testing.assert_array_equal(crowding_truncate(F, excess), _truncate_one_by_one(F, excess))
+
+
+@pytest.mark.parametrize("n_obj", [2, 3])
+def test_truncation_returns_the_survivors_crowding_exactly(n_obj):
+    """The crowding distances the one-by-one removal leaves are bit for bit those recomputed from
+    scratch on the rows kept (NSGA-II's survival reuses them)."""
+    from cell.moo.dominance import crowding_truncate, truncate_with_crowding
+
+    rng = np.random.default_rng(n_obj)
+    X = rng.random((80, n_obj))
+    front = X / np.linalg.norm(X, axis=1, keepdims=True)
+    computed = 0
+    for F in (front, np.concatenate([front, front[:5]]), X, rng.integers(0, 6, (50, n_obj)).astype(float)):
+        for excess in (1, 4, 17, 30):
+            kept, cd = truncate_with_crowding(F, excess)
+            np.testing.assert_array_equal(kept, crowding_truncate(F, excess))
+            if cd is not None:
+                computed += 1
+                np.testing.assert_array_equal(cd, crowding_distance(F[kept]))
+    assert computed >= 10  # copies alone cover the smaller excesses of the second set
