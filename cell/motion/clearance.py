@@ -36,7 +36,7 @@ from cell.reach.collision import capsule
 from cell.reach.robots import Robot
 
 #: m, link-step bound between two anchor samples of the bounding-sphere bound.
-ANCHOR = 0.04
+ANCHOR = 0.08
 #: m, the answer may be this much below the exact minimum over the samples (never above it): the
 #: default `[motion].link_step`, the resolution of the samples themselves.
 TOLERANCE = 0.01
