@@ -174,8 +174,8 @@ def _progress(Q: np.ndarray, knots: np.ndarray) -> np.ndarray:
 def _near_person(robot: Robot, oMbase: np.ndarray, parts, distance: float):
     """q (n, nq) → (n,) bool: the TCP is within `distance` m of a body capsule's surface.
 
-    A row whose TCP is d > distance from the body vouches for the rows after it while the TCP's
-    link-step bound (`frame_radii`) summed from it stays below d − distance: FK runs only there."""
+    A row whose TCP is d from the body vouches for the rows after it while the TCP's link-step bound
+    (`frame_radii`) summed from it stays below |d − distance| (as far, or as near): FK runs only there."""
     a = np.array([p.a for p in parts], dtype=float)
     b = np.array([p.b for p in parts], dtype=float)
     r = np.array([p.radius for p in parts], dtype=float)
@@ -194,8 +194,9 @@ def _near_person(robot: Robot, oMbase: np.ndarray, parts, distance: float):
         out, i = np.zeros(len(Q), dtype=bool), 0
         while i < len(Q):
             g = gap(Q[i])
-            out[i] = g < 0
-            i = i + 1 if g <= 0 else max(i + 1, int(np.searchsorted(cum, cum[i] + g)))
+            j = max(i + 1, int(np.searchsorted(cum, cum[i] + abs(g))))   # the TCP crosses no |g| before
+            out[i:j] = g < 0
+            i = j
         return out
     return near
 

@@ -77,9 +77,9 @@ def time_path(robot: Robot, Q: np.ndarray, *, vmax: np.ndarray, amax: np.ndarray
     scale = cap_scale = 1.0 / (1 + SLACK)
     for attempt in range(RETRIES):
         sd = _topp(path, grid, np.minimum(scale * vmax, cap_scale * cap), scale * amax)
-        t, q, qd, qdd = _sample(path, grid, sd)
+        t, s, v, q, qd, qdd = _sample(path, grid, sd)
         joints = max(np.max(np.abs(qd) / vmax), np.max(np.abs(qdd) / amax))
-        tcp = _tcp_ratio(robot, q, qd, tcp_cap, speed)
+        tcp = _tcp_ratio(robot, path, grid, s, v, q, tcp_cap, speed)
         if joints <= 1.0 and tcp <= 1.0:
             q[0], q[-1], qd[[0, -1]] = Q[0], Q[-1], 0.0
             pick = _link_steps(radii, q, step)
@@ -142,7 +142,8 @@ def _acceleration(amax: tuple[float, ...]) -> constraint.JointAccelerationConstr
 
 def _sample(path, grid, sd):
     """The path timed by ṡ (N + 1,) at the grid points, constant s̈ between them (toppra's
-    "ParametrizeConstAccel", vectorised), every `FINE` s and at the end → t (k,), q, qd, qdd (k, nq)."""
+    "ParametrizeConstAccel", vectorised), every `FINE` s and at the end → t, s, ṡ (k,), q, qd, qdd
+    (k, nq)."""
     ds = np.diff(grid)
     dt = 2 * ds / np.maximum(sd[:-1] + sd[1:], 1e-12)
     u = (sd[1:] ** 2 - sd[:-1] ** 2) / (2 * ds)
@@ -153,7 +154,7 @@ def _sample(path, grid, sd):
     s = np.clip(grid[k] + sd[k] * tau + 0.5 * u[k] * tau ** 2, 0.0, 1.0)
     v = sd[k] + u[k] * tau
     dq = path(s, 1)
-    return t, path(s), dq * v[:, None], path(s, 2) * (v ** 2)[:, None] + dq * u[k][:, None]
+    return t, s, v, path(s), dq * v[:, None], path(s, 2) * (v ** 2)[:, None] + dq * u[k][:, None]
 
 
 def _grid_cap(robot, path, grid, tcp_cap, speed) -> np.ndarray:
@@ -164,30 +165,46 @@ def _grid_cap(robot, path, grid, tcp_cap, speed) -> np.ndarray:
     cap = np.full((len(grid), robot.model.nq), np.inf)
     if tcp_cap is None:
         return cap
-    fine = np.linspace(0.0, 1.0, SUB * (len(grid) - 1) + 1)      # the cap near a grid point or between
-    near = np.convolve(tcp_cap(path(fine)), np.ones(2 * SUB + 1), mode="same")[::SUB] > 0
-    q, dq = path(grid), path(grid, 1)
-    for i in np.flatnonzero(near):
-        v = np.linalg.norm(_tcp_jacobian(robot, q[i]) @ dq[i])
-        k = int(np.argmax(np.abs(dq[i])))
-        if v > 1e-12:
-            cap[i, k] = speed * abs(dq[i, k]) / v
+    fine = _nodes(grid)                                           # the cap near a grid point or between
+    near = np.flatnonzero(np.convolve(tcp_cap(path(fine)), np.ones(2 * SUB + 1), mode="same")[::SUB] > 0)
+    dq = path(grid[near], 1)
+    v = _stretch(robot, path, grid[near])
+    k = np.argmax(np.abs(dq), axis=1)
+    moving = v > 1e-12
+    cap[near[moving], k[moving]] = speed * np.abs(dq[moving, k[moving]]) / v[moving]
     return cap
 
 
-def _tcp_ratio(robot, q, qd, tcp_cap, speed) -> float:
+def _tcp_ratio(robot, path, grid, s, v, q, tcp_cap, speed) -> float:
+    """The largest TCP speed over `speed` at the samples (path parameter s, ṡ = v, q) where the cap
+    holds: ṡ·|J q'|, with |J q'| interpolated between `_nodes` (`SUB` a grid interval)."""
     if tcp_cap is None:
         return 0.0
     near = np.flatnonzero(tcp_cap(q))
     if near.size == 0:
         return 0.0
-    v = [np.linalg.norm(_tcp_jacobian(robot, q[i]) @ qd[i]) for i in near]
-    return float(np.max(v)) / speed
+    nodes = _nodes(grid)
+    j = np.clip(np.searchsorted(nodes, s[near], side="right") - 1, 0, len(nodes) - 2)
+    need = np.unique(np.concatenate([j, j + 1]))
+    stretch = np.zeros(len(nodes))
+    stretch[need] = _stretch(robot, path, nodes[need])
+    w = (s[near] - nodes[j]) / (nodes[j + 1] - nodes[j])
+    return float(np.max(v[near] * ((1 - w) * stretch[j] + w * stretch[j + 1]))) / speed
 
 
-def _tcp_jacobian(robot: Robot, q: np.ndarray) -> np.ndarray:
-    """(3, nq) linear velocity Jacobian of the TCP origin, base frame axes."""
-    data = robot.model.createData()
+def _nodes(grid: np.ndarray) -> np.ndarray:
+    """(SUB·N + 1,) path parameters, `SUB` per grid interval."""
+    return np.linspace(0.0, 1.0, SUB * (len(grid) - 1) + 1)
+
+
+def _stretch(robot: Robot, path, s: np.ndarray) -> np.ndarray:
+    """(n,) m per unit of s: |J(q(s)) q'(s)|, the TCP's speed along the path at ṡ = 1."""
+    q, dq, data = path(s), path(s, 1), robot.model.createData()
+    return np.array([np.linalg.norm(_tcp_jacobian(robot, data, q[i]) @ dq[i]) for i in range(len(s))])
+
+
+def _tcp_jacobian(robot: Robot, data, q: np.ndarray) -> np.ndarray:
+    """(3, nq) linear velocity Jacobian of the TCP origin, base frame axes (`data` is scratch)."""
     return pin.computeFrameJacobian(robot.model, data, q, robot.tcp_frame_id,
                                     pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3]
 
