@@ -161,7 +161,7 @@ def summary(result) -> str:
         f"{load.torque:.2f} ({load.limiting_joint}), payload {load.payload:.2f}, grip {load.grip:.2f}, "
         f"hand {load.hand:.2f}",
         f"motion     {motion.duration:.2f} s from the start, {len(motion.t)} samples; closest to the person "
-        + (f"{min(motion.clearance.values()):.3f} m ({min(motion.clearance, key=motion.clearance.get)})"
+        + (f"≥ {min(motion.clearance.values()):.3f} m ({min(motion.clearance, key=motion.clearance.get)})"
            if motion.clearance else "(no person)"),
         f"candidates {len(result.candidates)}: " + ", ".join(f"{n} {k}" for k, n in sorted(counts.items())),
         "time       " + ", ".join(f"{k} {v * 1000:.0f} ms" for k, v in result.timings.items()),

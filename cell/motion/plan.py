@@ -50,7 +50,8 @@ class Motion:
     t : (k,) s, increasing from 0; q, qd : (k, nq) rad, rad/s (jaws m, m/s), robot base frame
     segment : (k,) int, index into `segments` of each sample (a boundary sample belongs to the later
     segment); duration : s; clearance : body region → smallest robot–region distance over the
-    motion, m ({} without a person); path : (n, nq) the untimed waypoints (transit and approach).
+    motion, m ({} without a person): never above it, at most max(1 cm, 5 %) below
+    (`cell.motion.clearance.tolerance`); path : (n, nq) the untimed waypoints (transit and approach).
     No robot point moves more than `[motion].link_step` m between two samples; each was checked.
     """
 
