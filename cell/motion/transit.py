@@ -1,13 +1,15 @@
 """Start → pre-grasp: a joint path from roboplan's RRT-Connect, shortcut, in a mirror of the checker's scene.
 
-roboplan (Pinocchio + coal, C++) plans in its own `Scene`, built here once per `CollisionChecker`
-(cached) from the robot's URDF and SRDF and the checker's world geometry, all in the robot's base
-frame: boxes, spheres and capsules (the cylinder that holds the capsule: one geometry, as roboplan
-spends ~10 ms per geometry added) inflated by the checker's `margin`,
-the object's mesh as it is (roboplan keeps no per-pair margin). Pairs between two world geometries
-and between the robot's base links and the boxes are switched off, as in the checker. The mirror
-only guides the search: `cell.motion.plan` checks the timed result densely with the checker itself
-and asks for another plan (a seed derived from the plan's) when the mirror let something through.
+roboplan (Pinocchio + coal, C++) plans in its own `Scene`: the robot's, from its URDF and SRDF, is
+built once a robot (35 ms for the UR10) and given the world geometry of the checker it plans for,
+all in the robot's base frame (swapped when another checker of the same robot plans next; not
+thread-safe, like the checker): boxes, spheres and capsules (the cylinder that holds the capsule:
+one geometry, as roboplan rebuilds its collision data for each geometry added) inflated by the
+checker's `margin`, the object's mesh as it is (roboplan keeps no per-pair margin). Pairs between
+two world geometries and between the robot's base links and the boxes are switched off, as in the
+checker. The mirror only guides the search: `cell.motion.plan` checks the timed result densely with
+the checker itself and asks for another plan (a seed derived from the plan's) when the mirror let
+something through.
 
 Why roboplan and not OMPL (both measured by `python -m cell.bench.motion`): OMPL 2.0.1's Python
 bindings expose no RNG seed and no way to replace RRT-Connect's state sampler, so two plans from the
@@ -37,7 +39,7 @@ GROUP = "cell_arm"
 #: RRT-Connect edge collision-check step in the mirror, rad (the dense check is the checker's).
 EDGE_STEP = 0.02
 _COLOUR = np.array([0.5, 0.5, 0.5, 1.0])
-_scenes: "weakref.WeakKeyDictionary[CollisionChecker, Mirror]" = weakref.WeakKeyDictionary()
+_scenes: "weakref.WeakKeyDictionary[object, _Scene]" = weakref.WeakKeyDictionary()   # by Robot
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,11 +52,27 @@ class Mirror:
     index: np.ndarray
 
 
+@dataclass(eq=False)
+class _Scene:
+    """A robot's roboplan scene and whose world geometry it holds now (`world`: the names added)."""
+
+    mirror: Mirror
+    world: list[str]
+    owner: "weakref.ref[CollisionChecker] | None" = None
+
+
 def mirror(checker: CollisionChecker) -> Mirror:
-    """The roboplan scene mirroring `checker` (built on first use, then cached per checker)."""
-    if checker not in _scenes:
-        _scenes[checker] = _build(checker)
-    return _scenes[checker]
+    """The roboplan scene mirroring `checker`: its robot's scene (built on first use, then cached per
+    robot), holding this checker's world geometry."""
+    robot = checker.robot
+    if robot not in _scenes:
+        _scenes[robot] = _Scene(_build(robot), [])
+    held = _scenes[robot]
+    if held.owner is None or held.owner() is not checker:
+        for name in held.world:
+            held.mirror.scene.removeGeometry(name)
+        held.world, held.owner = _populate(held.mirror.scene, checker), weakref.ref(checker)
+    return held.mirror
 
 
 def plan_transit(checker: CollisionChecker, q_start: np.ndarray, q_goal: np.ndarray, *, seed: int,
@@ -88,8 +106,8 @@ def plan_transit(checker: CollisionChecker, q_start: np.ndarray, q_goal: np.ndar
     return Q
 
 
-def _build(checker: CollisionChecker) -> Mirror:
-    robot = checker.robot
+def _build(robot) -> Mirror:
+    """The robot alone in a roboplan scene (URDF, SRDF, the arm group)."""
     if robot.urdf_path is None or robot.srdf_path is None:
         raise NoPath(f"transit: robot {robot.name!r} has no urdf_path / srdf_path to build roboplan's scene "
                      "from; load it with cell.reach.load_robot")
@@ -97,10 +115,17 @@ def _build(checker: CollisionChecker) -> Mirror:
     scene = rc.Scene(robot.name, rc.loadUrdfSceneDescription(
         str(urdf), [str(p) for p in robot.package_dirs] + [str(urdf.parent)]))
     scene.importSrdf(Path(robot.srdf_path).read_text())
-    model, gm = robot.model, checker.geometry_model
+    model = robot.model
     arm_names = tuple(model.names[j] for j in range(1, model.njoints)
                       if model.joints[j].idx_q in set(robot.arm_q.tolist()))
     scene.addGroup(GROUP, list(arm_names))
+    index = np.array([model.joints[model.getJointId(n)].idx_q for n in scene.getJointNames()], dtype=int)
+    return Mirror(scene=scene, arm_names=arm_names, index=index)
+
+
+def _populate(scene: rc.Scene, checker: CollisionChecker) -> list[str]:
+    """Add the checker's world geometry to the robot's scene; → the names added."""
+    robot, gm = checker.robot, checker.geometry_model
     n_robot = robot.collision_model.ngeoms
     world, boxes = [], []
     for g in gm.geometryObjects[n_robot:]:
@@ -108,13 +133,12 @@ def _build(checker: CollisionChecker) -> Mirror:
         world += names
         if isinstance(g.geometry, coal.Box):
             boxes += names
-    base_links = {model.frames[g.parentFrame].name for g in robot.collision_model.geometryObjects
+    base_links = {robot.model.frames[g.parentFrame].name for g in robot.collision_model.geometryObjects
                   if g.parentJoint == 0}
     pairs = list(itertools.combinations(world, 2)) + list(itertools.product(base_links, boxes))
     if pairs:
         scene.setCollisions(pairs, False)
-    index = np.array([model.joints[model.getJointId(n)].idx_q for n in scene.getJointNames()], dtype=int)
-    return Mirror(scene=scene, arm_names=arm_names, index=index)
+    return world
 
 
 def _add(scene: rc.Scene, name: str, geometry, baseMg: np.ndarray, margin: float) -> list[str]:
