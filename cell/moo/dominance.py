@@ -219,16 +219,26 @@ def crowding_truncate(F, excess: int) -> np.ndarray:
     A removal changes only its neighbours' distances (the ends, +inf, stay), which `_remove_one_by_one`
     updates; once every remaining row is an end, the distances are recomputed in full.
     """
-    return truncate_with_crowding(as_objectives(F), excess)[0]
+    return _truncate(as_objectives(F), excess)[0]
 
 
 def truncate_with_crowding(F: np.ndarray, excess: int) -> tuple[np.ndarray, np.ndarray | None]:
     """`crowding_truncate` of a checked F (`as_objectives`), and the crowding distances (k − excess,)
-    of the rows kept, exactly `crowding_distance(F[kept])`, when the removal computed them (None
+    of the rows kept, exactly `crowding_distance(F[kept])`, when the one-by-one removal ran (None
     otherwise: nothing or only +inf rows and copies removed, or ends only left at the last)."""
+    kept, C, ix = _truncate(F, excess)
+    if ix is None:
+        return kept, None
+    return kept, _crowding(_sorted(C, ix), ix, C.shape[1])[kept]
+
+
+def _truncate(F: np.ndarray, excess: int):
+    """`crowding_truncate` of a checked F: (kept, C, ix), C (m, n) the objectives (+inf as 0) and
+    ix (m, k − excess) the kept rows in each objective's order when the one-by-one removal ran
+    (else C and ix are None)."""
     n = len(F)
     if excess <= 0:
-        return np.arange(n), None
+        return np.arange(n), None, None
     alive = np.ones(n, dtype=bool)
     finite = _finite_rows(F)
     G = _finite_or_zero(F)
@@ -244,37 +254,36 @@ def truncate_with_crowding(F: np.ndarray, excess: int) -> tuple[np.ndarray, np.n
         excess -= gone.size
     m = len(C)
     if excess <= 0:
-        return np.flatnonzero(alive), None
+        return np.flatnonzero(alive), None, None
     if first:
         ix = ix[alive[ix]].reshape(m, -1)
-    removed, dist = _remove_one_by_one(C, ix, alive, excess)
-    excess -= removed
+    excess -= _remove_one_by_one(C, ix, alive, excess)
+    ix = ix[alive[ix]].reshape(m, -1)
     if excess <= 0:
-        kept = np.flatnonzero(alive)
-        return kept, np.array(dist)[kept]
+        return np.flatnonzero(alive), C, ix
     while excess > 0:  # only ends (+inf) left: each removal moves an end, so recompute in full
-        ix = ix[alive[ix]].reshape(m, -1)
         cd = _crowding(_sorted(C, ix), ix, n)
         rows = ix[0]
         alive[rows[np.argmin(cd[rows])]] = False
         excess -= 1
-    return np.flatnonzero(alive), None
+        ix = ix[alive[ix]].reshape(m, -1)
+    return np.flatnonzero(alive), None, None
 
 
-def _remove_one_by_one(C: np.ndarray, ix: np.ndarray, alive: np.ndarray, excess: int) -> tuple[int, list]:
+def _remove_one_by_one(C: np.ndarray, ix: np.ndarray, alive: np.ndarray, excess: int) -> int:
     """Remove up to `excess` rows (in `alive`, in place) one at a time, least crowded first, while
-    the least crowded is finite; returns how many went and every row's crowding distance (a list
-    (n,), exact for the rows left; 0 for rows not in ix).
+    the least crowded is finite; returns how many went.
 
     C : (m, n) C-contiguous objectives; ix : (m, k) the alive rows in each objective's order. The
     m orders are laid end to end, place j·k + p holding objective j's p-th row, as one doubly linked
     list (an objective's ends are +inf and never go, so no link crosses from one to the next); a
-    removal unlinks the row in each objective and recomputes its neighbours' distances from their
-    new neighbours (the same sum in the same order as `_crowding`). The next row to go is the least
-    of two queues by (distance, place in f1 order): the rows by their first distance (sorted once by
-    numpy, entries whose distance changed skipped) and a heap of the changed distances (stale
-    entries skipped). Plain Python: a removal costs a few microseconds where a numpy recomputation
-    costs tens.
+    removal unlinks the row in each objective. A removal can only widen its neighbours' gaps, so
+    their distances are recomputed lazily (lazy greedy): each row has one key, (distance, place in
+    f1 order), a lower bound once a neighbour has gone; the least key is taken from two queues (the
+    rows by their first distance, sorted once by numpy, and a heap of re-keyed rows; stale entries
+    skipped); if its row lost a neighbour, its distance is recomputed from its neighbours now (the
+    same sum in the same order as `_crowding`) and the row re-keyed, else it goes. Plain Python: a
+    removal costs a few microseconds where a numpy recomputation costs tens.
     """
     m, k = ix.shape
     n = C.shape[1]
@@ -288,45 +297,50 @@ def _remove_one_by_one(C: np.ndarray, ix: np.ndarray, alive: np.ndarray, excess:
     places, value, row_at = at.tolist(), S.ravel().tolist(), ix.ravel().tolist()
     scale = np.repeat(span, k).tolist()
     prv, nxt = list(range(-1, m * k - 1)), list(range(1, m * k + 1))
-    dist = cd.tolist()
+    key = cd.tolist()  # each row's key: its distance, or a lower bound of it when `moved`
     queue = first.tolist()
     start = cd[first].tolist()
     heap = []
     inf = math.inf
     gone = []
     dead = [False] * n
+    moved = [False] * n  # a neighbour has gone since the key was computed
     q = 0
     while len(gone) < excess:
-        while q < k and (dead[queue[q]] or dist[queue[q]] != start[q]):
-            q += 1  # gone, or its distance changed (then it is in the heap)
-        while heap and (dead[heap[0][2]] or heap[0][0] != dist[heap[0][2]]):
+        while q < k and (dead[queue[q]] or key[queue[q]] != start[q]):
+            q += 1  # gone, or re-keyed (then it is in the heap)
+        while heap and (dead[heap[0][2]] or heap[0][0] != key[heap[0][2]]):
             heapq.heappop(heap)  # stale
         if heap and (q == k or heap[0] < (start[q], places[queue[q]][0], queue[q])):
-            d, _, i = heapq.heappop(heap)
+            d, _, i = heap[0]
+            from_heap = True
         elif q < k:
             i, d = queue[q], start[q]
-            q += 1
+            from_heap = False
         else:
             break
         if d == inf:
             break
+        if moved[i]:
+            moved[i] = False
+            e = 0.0
+            for p in places[i]:
+                e += (value[nxt[p]] - value[prv[p]]) / scale[p]
+            if e != d:  # re-key: the entry taken is now stale
+                key[i] = e
+                heapq.heappush(heap, (e, places[i][0], i))
+                continue
+        if from_heap:
+            heapq.heappop(heap)
+        else:
+            q += 1
         dead[i] = True
         gone.append(i)
-        touched = set()
         for p in places[i]:
             a, b = prv[p], nxt[p]
             nxt[a] = b
             prv[b] = a
-            touched.add(row_at[a])
-            touched.add(row_at[b])
-        for t in touched:
-            if dist[t] == inf:
-                continue
-            d = 0.0
-            for p in places[t]:
-                d += (value[nxt[p]] - value[prv[p]]) / scale[p]
-            if d != dist[t]:
-                dist[t] = d
-                heapq.heappush(heap, (d, places[t][0], t))
+            moved[row_at[a]] = True
+            moved[row_at[b]] = True
     alive[gone] = False
-    return len(gone), dist
+    return len(gone)
