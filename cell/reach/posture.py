@@ -154,11 +154,12 @@ def unwrap_toward(robot, configurations, q_ref) -> tuple[np.ndarray, ...]:
     Q = np.array(configurations, dtype=float)
     q_ref = np.asarray(q_ref, dtype=float)
     lo, hi = robot.lower, robot.upper
-    for j in robot.arm_q:
-        if hi[j] - lo[j] <= 2 * math.pi:
-            continue
-        best = min((k for k in range(-2, 3)
-                    if np.all(Q[:, j] + 2 * math.pi * k >= lo[j]) and np.all(Q[:, j] + 2 * math.pi * k <= hi[j])),
-                   key=lambda k: (abs(Q[0, j] + 2 * math.pi * k - q_ref[j]), abs(k)))
-        Q[:, j] += 2 * math.pi * best
+    wide = np.array([j for j in robot.arm_q if hi[j] - lo[j] > 2 * math.pi], dtype=int)
+    if wide.size:
+        turns = np.arange(-2, 3)                                           # k, tried in this order
+        shifted = Q[None, :, wide] + 2 * math.pi * turns[:, None, None]     # (5, n, J)
+        fits = np.all((shifted >= lo[wide]) & (shifted <= hi[wide]), axis=1)
+        cost = np.where(fits, np.abs(shifted[:, 0] - q_ref[wide]), np.inf)  # (5, J), to q_ref
+        ties = np.where(cost == cost.min(axis=0), np.abs(turns)[:, None], np.inf)
+        Q[:, wide] += 2 * math.pi * turns[np.argmin(ties, axis=0)]
     return tuple(Q)
