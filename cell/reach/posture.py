@@ -94,13 +94,43 @@ def manipulability(robot, q, data=None) -> float:
 
 def person_distance(checker, q) -> float:
     """Smallest distance (m) from the robot at q to the checker's geometries of kind "human"; nan
-    when there are none, 0 when they touch."""
-    pairs = [k for k, kind in enumerate(checker.kinds) if kind == "human"]
-    if not pairs:
+    when there are none, 0 when they touch. Exact: the pairs are queried in increasing order of a
+    lower bound (the robot geometry's bounding sphere to the body capsule's axis, less both radii)
+    until the bound reaches the smallest distance found."""
+    pairs = np.array([k for k, kind in enumerate(checker.kinds) if kind == "human"], dtype=int)
+    if not pairs.size:
         return math.nan
     robot, gm, gd = checker.robot, checker.geometry_model, checker.geometry_data
     pin.updateGeometryPlacements(robot.model, checker.data, gm, gd, np.asarray(q, dtype=float))
-    return float(max(0.0, min(pin.computeDistance(gm, gd, k).min_distance for k in pairs)))
+    first = np.array([gm.collisionPairs[int(k)].first for k in pairs])
+    second = np.array([gm.collisionPairs[int(k)].second for k in pairs])
+    bounds = _bounds(gm, gd, first, second)
+    best = math.inf
+    for k, bound in zip(pairs[np.argsort(bounds, kind="stable")], np.sort(bounds, kind="stable")):
+        if bound >= best:
+            break
+        best = min(best, pin.computeDistance(gm, gd, int(k)).min_distance)
+    return float(max(0.0, best))
+
+
+def _bounds(gm, gd, first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """(n,) m, lower bounds of the distances between robot geometries `first` and body capsules (or
+    spheres) `second` (n,) as placed in `gd`: bounding sphere to capsule axis, less both radii."""
+    robot, body = np.unique(first), np.unique(second)
+    centre, radius = np.empty((len(robot), 3)), np.empty(len(robot))
+    for n, g in enumerate(robot):
+        shape = gm.geometryObjects[int(g)].geometry
+        shape.computeLocalAABB()
+        centre[n], radius[n] = gd.oMg[int(g)].act(np.asarray(shape.aabb_center, dtype=float)), shape.aabb_radius
+    a, b, r = np.empty((len(body), 3)), np.empty((len(body), 3)), np.empty(len(body))
+    for n, g in enumerate(body):
+        shape, oMb = gm.geometryObjects[int(g)].geometry, gd.oMg[int(g)]
+        half = getattr(shape, "halfLength", 0.0)
+        a[n], b[n], r[n] = oMb.act(np.array([0.0, 0.0, -half])), oMb.act(np.array([0.0, 0.0, half])), shape.radius
+    i, j = np.searchsorted(robot, first), np.searchsorted(body, second)
+    p, ab = centre[i], b[j] - a[j]
+    t = np.clip(((p - a[j]) * ab).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-18), 0.0, 1.0)
+    return np.linalg.norm(p - a[j] - t[:, None] * ab, axis=1) - radius[i] - r[j]
 
 
 def posture_score(margin: float, manip: float, distance: float, torque: float, settings,
