@@ -25,8 +25,8 @@ reported as kind "object" with `other`
 
 The checker keeps its Pinocchio data, coal requests and a broad phase (Pinocchio's sweep-and-prune
 manager, which honours the per-pair margins) between calls (model/data separation); it is not
-thread-safe. A free answer comes from the broad phase (sweep and prune); a collision is then
-confirmed pair by pair.
+thread-safe. The broad phase (sweep and prune) answers, and names the first colliding pair it meets;
+only `check(q)` without `first` then tests every pair, to list them all.
 """
 
 from __future__ import annotations
@@ -134,23 +134,27 @@ class CollisionChecker:
         self._n_robot = n_robot
         self._jaws = np.array([i in fingers for i in range(n_robot)])
         jaw_object = [k for k, pair in enumerate(gm.collisionPairs) if kinds[k] == "object" and pair.first in fingers]
-        # A broad phase skips the far pairs: it answers "free" about 13× faster than testing every
-        # pair; a collision is then looked up pair by pair to report which. Sweep-and-prune (SSaP)
-        # takes 14 µs a configuration where the dynamic AABB tree took 25 (UR10 in the table scene,
-        # 14 robot geometries, 35 in all); coal's AABB-tree "array" manager missed collisions here.
-        # A second data and broad phase, without the jaw–object pairs, checks rows where the jaws
-        # may touch the object (`first_collision(..., touching=)`) in one query too.
-        self.geometry_data, self._broadphase = self._scene(margins, ())
+        # A broad phase skips the far pairs: it answers about 13× faster than testing every pair,
+        # and its callback keeps the first colliding pair it meets (`first=True` needs no pass over
+        # every pair). Sweep-and-prune (SSaP) takes 14 µs a configuration where the dynamic AABB
+        # tree took 25 (UR10 in the table scene, 14 robot geometries, 35 in all); coal's AABB-tree
+        # "array" manager missed collisions here. A second data and broad phase, without the
+        # jaw–object pairs, checks rows where the jaws may touch the object
+        # (`first_collision(..., touching=)`) in one query too.
+        self._all = self._scene(margins, ())
+        self.geometry_data = self._all[0]
         self._touching = self._scene(margins, jaw_object)
 
-    def _scene(self, margins, inactive) -> tuple[pin.GeometryData, object]:
-        """A geometry data with the pairs' margins and the `inactive` pairs off, and its broad phase."""
+    def _scene(self, margins, inactive) -> tuple[pin.GeometryData, object, pin.CollisionCallBackDefault]:
+        """A geometry data with the pairs' margins and the `inactive` pairs off, its broad phase, and
+        a callback that stops at the first collision."""
         gd = pin.GeometryData(self.geometry_model)
         for request, m in zip(gd.collisionRequests, margins):
             request.security_margin = m
         for k in inactive:
             gd.deactivateCollisionPair(k)
-        return gd, pin.BroadPhaseManager_SSaPCollisionManager(self.robot.model, self.geometry_model, gd)
+        return (gd, pin.BroadPhaseManager_SSaPCollisionManager(self.robot.model, self.geometry_model, gd),
+                pin.CollisionCallBackDefault(self.geometry_model, gd, True))
 
     def check(self, q, width: float | None = None, first: bool = False) -> list[Collision]:
         """Colliding pairs of the robot at q (nq,), empty when free; at most one when `first`.
@@ -165,23 +169,26 @@ class CollisionChecker:
                              f"shape {q.shape}")
         if width is not None:
             q = robot.with_opening(q, min(width + self.jaw_gap, robot.max_opening))
-        found = self._colliding(self.geometry_data, q, first) if pin.computeCollisions(
-            robot.model, self.data, self._broadphase, q, True) else []
-        if not found and self.object_mesh is not None:
-            found = self._inside_object(self.geometry_data)
-        return found
+        hit = self._first(self._all, q)
+        if hit is None:
+            return self._inside_object(self.geometry_data) if self.object_mesh is not None else []
+        if first:
+            return [hit]
+        gm, gd = self.geometry_model, self.geometry_data           # every pair, to list them all
+        pin.computeCollisions(robot.model, self.data, gm, gd, q, False)
+        return [self._collision(k) for k, result in enumerate(gd.collisionResults) if result.isCollision()]
 
-    def _colliding(self, gd: pin.GeometryData, q: np.ndarray, first: bool) -> list[Collision]:
-        """The active pairs of `gd` in collision at q, tested pair by pair (at most one when `first`)."""
-        gm, found = self.geometry_model, []
-        if pin.computeCollisions(self.robot.model, self.data, gm, gd, q, first):
-            for k, result in enumerate(gd.collisionResults):
-                if result.isCollision():
-                    pair = gm.collisionPairs[k]
-                    found.append(Collision(self.names[pair.first], self.names[pair.second], self.kinds[k]))
-                    if first:
-                        break
-        return found
+    def _first(self, scene, q: np.ndarray) -> Collision | None:
+        """The first colliding pair the broad phase of `scene` meets at q, or None when free."""
+        gd, broadphase, callback = scene
+        pin.updateGeometryPlacements(self.robot.model, self.data, self.geometry_model, gd, q)
+        broadphase.update(False)
+        callback.init()
+        return self._collision(int(callback.collisionPairIndex)) if broadphase.collide(callback) else None
+
+    def _collision(self, k: int) -> Collision:
+        pair = self.geometry_model.collisionPairs[k]
+        return Collision(self.names[pair.first], self.names[pair.second], self.kinds[k])
 
     def is_free(self, q, width: float | None = None) -> bool:
         """True when the robot at q collides with nothing (stops at the first collision)."""
@@ -210,22 +217,20 @@ class CollisionChecker:
         touching = np.zeros(len(Q), dtype=bool) if touching is None else np.asarray(touching, dtype=bool)
         if touching.shape != (len(Q),):
             raise InputError(f"touching must be ({len(Q)},) booleans, one per row of Q, got shape {touching.shape}")
-        model = self.robot.model
         cum = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(Q, axis=0)) @ radii)])
         lo, hi = self.object_mesh.bounds if self.object_mesh is not None else (None, None)
         outside_until = len(Q) if lo is None else -1      # last row whose origins are vouched outside
         for i, q in enumerate(Q):
-            gd, broadphase = self._touching if touching[i] else (self.geometry_data, self._broadphase)
-            if pin.computeCollisions(model, self.data, broadphase, q, True):
-                hits = self._colliding(gd, q, True)
-                if hits:
-                    return i, hits[0]
-            elif outside_until < i:
-                gap = _box_gap(self._origins(gd), lo, hi).min()
+            scene = self._touching if touching[i] else self._all
+            hit = self._first(scene, q)
+            if hit is not None:
+                return i, hit
+            if outside_until < i:
+                gap = _box_gap(self._origins(scene[0]), lo, hi).min()
                 if gap > 0:
                     outside_until = int(np.searchsorted(cum, cum[i] + gap)) - 1
                 else:
-                    inside = self._inside_object(gd, skip_jaws=bool(touching[i]))
+                    inside = self._inside_object(scene[0], skip_jaws=bool(touching[i]))
                     if inside:
                         return i, inside[0]
         return None

@@ -161,8 +161,13 @@ def test_broad_phase_answers_agree_with_testing_every_pair(name):
         q = np.array(r.q_home)
         q[r.arm_q] = rng.uniform(r.lower[r.arm_q], r.upper[r.arm_q])
         every_pair = pin.computeCollisions(r.model, data, gm, gdata, q, False)
+        colliding = {(gm.geometryObjects[p.first].name, gm.geometryObjects[p.second].name)
+                     for p, res in zip(gm.collisionPairs, gdata.collisionResults) if res.isCollision()}
         found = checker.check(q)
         assert bool(found) >= every_pair   # free only when no pair collides (containment may add)
+        one = checker.check(q, first=True)    # the broad phase's first pair: one that collides
+        assert len(one) == (1 if found else 0)
+        assert not every_pair or one[0].pair in colliding
         if not every_pair:
             free += 1
             assert all(c.other.endswith("(inside)") for c in found)
