@@ -257,7 +257,8 @@ def _truncate(F: np.ndarray, excess: int):
         return np.flatnonzero(alive), None, None
     if first:
         ix = ix[alive[ix]].reshape(m, -1)
-    excess -= _remove_one_by_one(C, ix, alive, excess)
+    mirrored = m == 2 and np.array_equal(ix[1], ix[0][::-1])  # a 2-objective front without copies
+    excess -= (_remove_one_by_one_2d if mirrored else _remove_one_by_one)(C, ix, alive, excess)
     ix = ix[alive[ix]].reshape(m, -1)
     if excess <= 0:
         return np.flatnonzero(alive), C, ix
@@ -342,5 +343,67 @@ def _remove_one_by_one(C: np.ndarray, ix: np.ndarray, alive: np.ndarray, excess:
             prv[b] = a
             moved[row_at[a]] = True
             moved[row_at[b]] = True
+    alive[gone] = False
+    return len(gone)
+
+
+def _remove_one_by_one_2d(C: np.ndarray, ix: np.ndarray, alive: np.ndarray, excess: int) -> int:
+    """`_remove_one_by_one` for two objectives whose orders are each other's reverse (a front
+    without copies: f1 ascending is f2 descending), with one linked list, the f1 order: a row's
+    neighbours in f2 are its neighbours in f1, swapped. The same removals, keys and sums."""
+    k = ix.shape[1]
+    n = C.shape[1]
+    S = _sorted(C, ix)
+    cd = _crowding(S, ix, n)
+    span = S[:, -1] - S[:, 0]
+    span[span <= 0] = np.inf
+    s0, s1 = span.tolist()
+    row_at = ix[0].tolist()
+    f1, f2 = C[0, ix[0]].tolist(), C[1, ix[0]].tolist()  # by place in f1 order
+    first = np.argsort(cd[ix[0]], kind="stable")  # places by (distance, place)
+    queue, start = first.tolist(), cd[ix[0][first]].tolist()
+    key = cd[ix[0]].tolist()  # by place
+    prv, nxt = list(range(-1, k - 1)), list(range(1, k + 1))
+    heap = []
+    inf = math.inf
+    gone = []
+    dead = [False] * k
+    moved = [False] * k
+    q = 0
+    while len(gone) < excess:
+        while q < k and (dead[queue[q]] or key[queue[q]] != start[q]):
+            q += 1
+        while heap and (dead[heap[0][1]] or heap[0][0] != key[heap[0][1]]):
+            heapq.heappop(heap)
+        if heap and (q == k or heap[0] < (start[q], queue[q])):
+            d, p = heap[0]
+            from_heap = True
+        elif q < k:
+            p, d = queue[q], start[q]
+            from_heap = False
+        else:
+            break
+        if d == inf:
+            break
+        if moved[p]:
+            moved[p] = False
+            a, b = prv[p], nxt[p]
+            e = 0.0 + (f1[b] - f1[a]) / s0
+            e += (f2[a] - f2[b]) / s1
+            if e != d:
+                key[p] = e
+                heapq.heappush(heap, (e, p))
+                continue
+        if from_heap:
+            heapq.heappop(heap)
+        else:
+            q += 1
+        dead[p] = True
+        gone.append(row_at[p])
+        a, b = prv[p], nxt[p]
+        nxt[a] = b
+        prv[b] = a
+        moved[a] = True
+        moved[b] = True
     alive[gone] = False
     return len(gone)
