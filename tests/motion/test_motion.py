@@ -141,3 +141,22 @@ def test_goal_in_collision_is_no_path_not_a_hang():
     with pytest.raises(NoPath):
         plan_motion(s.robot, s.checker, s.q_start, q_bad, s.q_grasp, opening=s.opening,
                     settings=MotionSettings(time_budget=0.2, attempts=1))
+
+
+@pytest.mark.parametrize("robot", ["panda", "ur10"])
+def test_the_arm_can_drive_its_motion_within_its_effort_limits(robot):
+    """Pinocchio's inverse dynamics (rnea) along the timed motion, the accelerations taken as the
+    finite differences of qd between samples: every arm joint's torque within its URDF effort."""
+    s, m = motion("table", robot)
+    model = s.robot.model
+    data = model.createData()
+    qdd = np.diff(m.qd, axis=0) / np.diff(m.t)[:, None]
+    arm = s.robot.arm_q
+    world = model.gravity.linear.copy()
+    model.gravity.linear = s.checker.oMbase[:3, :3].T @ np.array([0.0, 0.0, -9.81])   # base-frame gravity
+    try:
+        ratio = max(np.max(np.abs(pin.rnea(model, data, q, qd, a)[arm]) / np.asarray(model.effortLimit)[arm])
+                    for q, qd, a in zip(m.q[:-1], m.qd[:-1], qdd))
+    finally:
+        model.gravity.linear = world
+    assert 0.05 < ratio < 1.0      # gravity alone loads the arm; the motion stays within the limits
