@@ -1,14 +1,16 @@
 """Smallest distance from the robot to each body region of the person over a motion (coal, m).
 
-The exact answer — the minimum over every sample, robot collision geometry and `BodyPart` capsule
-of the region — found by best-first branch and bound over three bounds of each (sample, geometry,
+The minimum over every sample, robot collision geometry and `BodyPart` capsule of the region, to
+within `tolerance`, found by best-first branch and bound over bounds of each (sample, geometry,
 capsule) triple, each never above the next:
 
-1. the distance between a capsule around the geometry (`enclosing_capsules`) and the body's
-   capsule, at anchor samples about every `ANCHOR` m of the link-step bound (`cell.motion.sweep`);
-   at the samples between, the nearest anchors' bounds less the geometry's link-step bound to them
-   (`cell.motion.sweep.geometry_radii`): the capsule's ends lie within the geometry's bounding
-   sphere and move no farther than that, and a distance changes no faster than the points move;
+1. at anchor samples, about every `ANCHOR` m of the link-step bound (`cell.motion.sweep`), the
+   distance between a capsule around the geometry (`enclosing_capsules`) and the body's capsule —
+   first between their bounding spheres, the capsules' own only where the sphere's bound comes
+   within reach of the region's first exact answer; at the samples between, the nearest anchors'
+   bounds less the geometry's link-step bound to them (`cell.motion.sweep.geometry_radii`): the
+   capsule lies within the geometry's bounding sphere's reach and moves no farther than that, and
+   a distance changes no faster than the points move;
 2. the distance from the geometry's convex hull (`hulls`: the mesh's hull contains the mesh) to the
    capsule, a GJK query about 10× cheaper than the mesh's (a primitive geometry is its own hull: the
    answer is exact);
@@ -35,7 +37,7 @@ from cell.motion.sweep import geometry_radii
 from cell.reach.collision import capsule
 from cell.reach.robots import Robot
 
-#: m, link-step bound between two anchor samples of the bounding-sphere bound.
+#: m, link-step bound between two anchor samples of the first bound.
 ANCHOR = 0.08
 #: m, the answer may be this much below the exact minimum over the samples (never above it): the
 #: default `[motion].link_step`, the resolution of the samples themselves.
@@ -78,7 +80,9 @@ def enclosing_capsules(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
         local = centre + np.outer([t.min(), t.max()], axis)
         ends.append(local @ g.placement.rotation.T + g.placement.translation)
         radii.append(radius)
-    return np.array(ends), np.array(radii)
+    ends, radii = np.array(ends), np.array(radii)
+    ends.flags.writeable = radii.flags.writeable = False          # cached: shared by every call
+    return ends, radii
 
 
 def tolerance(d: float) -> float:
