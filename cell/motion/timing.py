@@ -97,7 +97,7 @@ def _straight(Q: np.ndarray, s: np.ndarray, vmax: np.ndarray, amax: np.ndarray) 
     answer in closed form): q = Q[0] + s·Δ, s accelerated at the largest rate every joint allows,
     cruising at the largest common speed, braking; sampled at the path parameters s (k,) in [0, 1]."""
     d = Q[1] - Q[0]
-    moving = np.abs(d) > 1e-12
+    moving = d != 0                                              # some: the ends differ (time_path)
     v = float(np.min(vmax[moving] / np.abs(d[moving])))          # 1/s, top ṡ
     a = float(np.min(amax[moving] / np.abs(d[moving])))          # 1/s², top s̈
     ramp = min(v / a, np.sqrt(1.0 / a))                          # s, accelerating (triangle if shorter)
