@@ -12,6 +12,7 @@ crowded points first (crowding distance, as SMPSO's archive); the grid still ser
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -93,8 +94,9 @@ class GridArchive:
 
     def _grid(self, F: np.ndarray) -> np.ndarray:
         """(k,) int hypercube index of each row of F on the grid spanning F (inflated)."""
-        if np.isfinite(F.sum()):
-            lo, hi, G = F.min(axis=0), F.max(axis=0), F
+        if math.isfinite(F.sum()):
+            C = np.ascontiguousarray(F.T)  # per objective: reductions along rows cost a third
+            lo, hi, G = C.min(axis=1), C.max(axis=1), F
         else:
             finite = np.isfinite(F)
             rows = finite.all(axis=1)

@@ -28,8 +28,8 @@ def as_objectives(F, name: str = "F") -> np.ndarray:
         F = F[:, None]
     if F.ndim != 2:
         raise InputError(f"{name} must be an (n, n_obj) array of objective values, got shape {F.shape}")
-    total = F.sum()  # one reduction: NaN or -inf anywhere shows here
-    if np.isnan(total) or total == -np.inf:
+    total = F.sum()  # one reduction: NaN or -inf anywhere shows here (math: numpy's scalar ufuncs cost µs)
+    if math.isnan(total) or total == -math.inf:
         for bad, what in ((np.isnan(F), "NaN"), (np.isneginf(F), "-inf")):
             if bad.any():
                 row = int(np.flatnonzero(bad.any(axis=1))[0])
@@ -39,7 +39,17 @@ def as_objectives(F, name: str = "F") -> np.ndarray:
 
 def _finite_rows(F: np.ndarray) -> np.ndarray | None:
     """Mask of the all-finite rows, or None when every row is finite (the common, fast case)."""
-    return None if np.isfinite(F.sum()) else np.isfinite(F).all(axis=1)
+    return None if math.isfinite(F.sum()) else np.isfinite(F).all(axis=1)
+
+
+def weakly_dominates(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """(n,) bool: A[i] <= B[i] in every objective, for A, B (n, n_obj) float (no validation: the
+    engine's hot loops). One comparison a column: `.all(axis=1)` over a few columns costs several
+    times more."""
+    out = A[:, 0] <= B[:, 0]
+    for j in range(1, A.shape[1]):
+        out &= A[:, j] <= B[:, j]
+    return out
 
 
 def _nd(F: np.ndarray, keep_weakly: bool) -> np.ndarray:

@@ -30,12 +30,14 @@ w = 0.9 and c1 = c2 = 2 and no velocity limit the swarm is unstable and piles on
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from cell.errors import InputError
 from cell.moo.archive import ArchiveOptions
+from cell.moo.dominance import weakly_dominates
 from cell.moo.operators import coello_mutation
 
 
@@ -127,10 +129,10 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
             coello_mutation(x, pm[i], xl, xu, rng)
 
         f = problem.evaluate(x)
-        le = (f <= PF).all(axis=1)
-        ge = (f >= PF).all(axis=1)
+        le = weakly_dominates(f, PF)
+        ge = weakly_dominates(PF, f)
         new_dom, old_dom = le & ~ge, ge & ~le
-        if not np.isfinite(f.sum() + PF.sum()):
+        if not math.isfinite(f.sum() + PF.sum()):
             _inf_rules(f, PF, new_dom, old_dom)
         replace = (new_dom | (~old_dom & coins[i]))[:, None]
         P = np.where(replace, x, P)

@@ -37,7 +37,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from cell.errors import InputError
-from cell.moo.dominance import crowding_distance, non_dominated, non_dominated_rank, truncate_with_crowding
+from cell.moo.dominance import (
+    crowding_distance,
+    non_dominated,
+    non_dominated_rank,
+    truncate_with_crowding,
+    weakly_dominates,
+)
 from cell.moo.operators import polynomial_mutation, sbx
 
 
@@ -103,7 +109,7 @@ def _tournaments(F, cd, a, b):
     ranked (the lower index). Comparing by dominance rather than by front lets the ends of later
     fronts (+inf crowding) breed, which keeps the population spread where front 0 is short."""
     Fa, Fb = F[a], F[b]
-    a_le, b_le = (Fa <= Fb).all(axis=1), (Fb <= Fa).all(axis=1)
+    a_le, b_le = weakly_dominates(Fa, Fb), weakly_dominates(Fb, Fa)
     a_wins = (a_le & ~b_le) | (~b_le & (cd[a] > cd[b]))
     b_wins = (b_le & ~a_le) | (~a_le & (cd[b] > cd[a]))
     return np.where(a_wins, a, np.where(b_wins, b, np.minimum(a, b)))

@@ -8,6 +8,8 @@ finite one); NaN is an error. `Problem` is a convenient base class, not a requir
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from cell.errors import ProblemError
@@ -98,7 +100,7 @@ class Checked:
                     f"expected ({n}, {self.n_obj}) (n, n_obj)"
                 )
         total = F.sum()  # one reduction: NaN or -inf anywhere shows here
-        bad = ~(np.isfinite(F) | np.isposinf(F)) if (np.isnan(total) or total == -np.inf) else None
+        bad = ~(np.isfinite(F) | np.isposinf(F)) if (math.isnan(total) or total == -math.inf) else None
         if bad is not None and bad.any():
             row = int(np.flatnonzero(bad.any(axis=1))[0])
             what = "NaN" if np.isnan(F[row]).any() else "-inf"

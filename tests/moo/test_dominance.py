@@ -174,3 +174,16 @@ def test_two_objective_front_removal_is_the_general_removal():
             a, b = np.ones(len(f1), dtype=bool), np.ones(len(f1), dtype=bool)
             assert _remove_one_by_one_2d(C, ix, a, excess) == _remove_one_by_one(C, ix, b, excess)
             np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize("n_obj", [1, 2, 3, 5])
+def test_weakly_dominates_is_every_objective_no_worse(n_obj):
+    from cell.moo.dominance import weakly_dominates
+
+    rng = np.random.default_rng(n_obj)
+    A = rng.integers(0, 3, (200, n_obj)).astype(float)  # many ties
+    B = rng.integers(0, 3, (200, n_obj)).astype(float)
+    B[:10] = np.inf
+    expected = (A <= B).all(axis=1)
+    assert 0 < expected.sum() < 200
+    np.testing.assert_array_equal(weakly_dominates(A, B), expected)
