@@ -306,7 +306,9 @@ def _remove_one_by_one(C: np.ndarray, ix: np.ndarray, alive: np.ndarray, excess:
     at[ix, np.arange(m)[:, None]] = np.arange(m * k).reshape(m, k)
     first = ix[0][np.argsort(cd[ix[0]], kind="stable")]  # by (distance, place in f1 order)
     places, value, row_at = at.tolist(), S.ravel().tolist(), ix.ravel().tolist()
-    scale = np.repeat(span, k).tolist()
+    scale = []  # each place's objective range
+    for s in span.tolist():
+        scale += [s] * k
     prv, nxt = list(range(-1, m * k - 1)), list(range(1, m * k + 1))
     key = cd.tolist()  # each row's key: its distance, or a lower bound of it when `moved`
     queue = first.tolist()
