@@ -21,6 +21,7 @@ import numpy as np
 
 from cell.errors import InputError, UnknownName
 from cell.moo import ARTICLE, ARTICLE_PROBLEMS, PROBLEMS, VARIANTS, get_problem, indicators, minimize
+from cell.moo.dominance import crowding_truncate
 from cell.moo.minimize import default_variant
 
 #: Columns of the default table: both MOPSOs (the default and the article's), NSGA-II, MOGWO.
@@ -90,6 +91,8 @@ def run_benchmark(problems=ARTICLE_PROBLEMS, columns=DEFAULT_COLUMNS, *, runs: i
 
     from tqdm import tqdm
 
+    # untimed: loads the compiled kernels (numba, cell.moo._jit) so no run's time holds that first-call cost
+    crowding_truncate(np.linspace(0.0, 1.0, 8)[:, None] * [1.0, -1.0], 1)
     records = {name: {c: [] for c in columns} for name in problems}
     first_sets = {name: {} for name in problems}
     start = time.perf_counter()

@@ -12,7 +12,6 @@ objectives), which is what the engine's hot loops call too — there is no secon
 
 from __future__ import annotations
 
-import heapq
 import math
 
 import moocore
@@ -267,8 +266,7 @@ def _truncate(F: np.ndarray, excess: int):
         return np.flatnonzero(alive), None, None
     if first:
         ix = ix[alive[ix]].reshape(m, -1)
-    mirrored = m == 2 and np.array_equal(ix[1], ix[0][::-1])  # a 2-objective front without copies
-    excess -= (_remove_one_by_one_2d if mirrored else _remove_one_by_one)(C, ix, alive, excess)
+    excess -= _remove_one_by_one(C, ix, alive, excess)
     ix = ix[alive[ix]].reshape(m, -1)
     if excess <= 0:
         return np.flatnonzero(alive), C, ix
@@ -282,140 +280,19 @@ def _truncate(F: np.ndarray, excess: int):
 
 
 def _remove_one_by_one(C: np.ndarray, ix: np.ndarray, alive: np.ndarray, excess: int) -> int:
-    """Remove up to `excess` rows (in `alive`, in place) one at a time, least crowded first, while
-    the least crowded is finite; returns how many went.
+    """Remove up to `excess` rows (in `alive`, in place) one at a time, least crowded first (ties:
+    the lower place in f1 order), while the least crowded is finite; returns how many went.
 
     C : (m, n) C-contiguous objectives; ix : (m, k) the alive rows in each objective's order. The
-    m orders are laid end to end, place j·k + p holding objective j's p-th row, as one doubly linked
-    list (an objective's ends are +inf and never go, so no link crosses from one to the next); a
-    removal unlinks the row in each objective. A removal can only widen its neighbours' gaps, so
-    their distances are recomputed lazily (lazy greedy): each row has one key, (distance, place in
-    f1 order), a lower bound once a neighbour has gone; the least key is taken from two queues (the
-    rows by their first distance, sorted once by numpy, and a heap of re-keyed rows; stale entries
-    skipped); if its row lost a neighbour, its distance is recomputed from its neighbours now (the
-    same sum in the same order as `_crowding`) and the row re-keyed, else it goes. Plain Python: a
-    removal costs a few microseconds where a numpy recomputation costs tens.
+    loop is the compiled kernel `cell.moo._jit.remove_one_by_one` (doubly linked objective orders,
+    a removal recomputing its neighbours' distances with the same sum in the same order as
+    `_crowding`): in plain Python a removal cost a few microseconds, compiled well under one.
     """
-    m, k = ix.shape
-    n = C.shape[1]
+    from cell.moo._jit import remove_one_by_one
+
     S = _sorted(C, ix)
-    cd = _crowding(S, ix, n)
     span = S[:, -1] - S[:, 0]
     span[span <= 0] = np.inf
-    at = np.empty((n, m), dtype=np.intp)  # at[row]: the row's places, j·k + p in objective j
-    at[ix, np.arange(m)[:, None]] = np.arange(m * k).reshape(m, k)
-    first = ix[0][np.argsort(cd[ix[0]], kind="stable")]  # by (distance, place in f1 order)
-    places, value, row_at = at.tolist(), S.ravel().tolist(), ix.ravel().tolist()
-    scale = []  # each place's objective range
-    for s in span.tolist():
-        scale += [s] * k
-    prv, nxt = list(range(-1, m * k - 1)), list(range(1, m * k + 1))
-    key = cd.tolist()  # each row's key: its distance, or a lower bound of it when `moved`
-    queue = first.tolist()
-    start = cd[first].tolist()
-    heap = []
-    inf = math.inf
-    gone = []
-    dead = [False] * n
-    moved = [False] * n  # a neighbour has gone since the key was computed
-    q = 0
-    while len(gone) < excess:
-        while q < k and (dead[queue[q]] or key[queue[q]] != start[q]):
-            q += 1  # gone, or re-keyed (then it is in the heap)
-        while heap and (dead[heap[0][2]] or heap[0][0] != key[heap[0][2]]):
-            heapq.heappop(heap)  # stale
-        if heap and (q == k or heap[0] < (start[q], places[queue[q]][0], queue[q])):
-            d, _, i = heap[0]
-            from_heap = True
-        elif q < k:
-            i, d = queue[q], start[q]
-            from_heap = False
-        else:
-            break
-        if d == inf:
-            break
-        if moved[i]:
-            moved[i] = False
-            e = 0.0
-            for p in places[i]:
-                e += (value[nxt[p]] - value[prv[p]]) / scale[p]
-            if e != d:  # re-key: the entry taken is now stale
-                key[i] = e
-                heapq.heappush(heap, (e, places[i][0], i))
-                continue
-        if from_heap:
-            heapq.heappop(heap)
-        else:
-            q += 1
-        dead[i] = True
-        gone.append(i)
-        for p in places[i]:
-            a, b = prv[p], nxt[p]
-            nxt[a] = b
-            prv[b] = a
-            moved[row_at[a]] = True
-            moved[row_at[b]] = True
-    alive[gone] = False
-    return len(gone)
-
-
-def _remove_one_by_one_2d(C: np.ndarray, ix: np.ndarray, alive: np.ndarray, excess: int) -> int:
-    """`_remove_one_by_one` for two objectives whose orders are each other's reverse (a front
-    without copies: f1 ascending is f2 descending), with one linked list, the f1 order: a row's
-    neighbours in f2 are its neighbours in f1, swapped. The same removals, keys and sums."""
-    k = ix.shape[1]
-    n = C.shape[1]
-    S = _sorted(C, ix)
-    cd = _crowding(S, ix, n)
-    span = S[:, -1] - S[:, 0]
-    span[span <= 0] = np.inf
-    s0, s1 = span.tolist()
-    row_at = ix[0].tolist()
-    f1, f2 = C[0, ix[0]].tolist(), C[1, ix[0]].tolist()  # by place in f1 order
-    first = np.argsort(cd[ix[0]], kind="stable")  # places by (distance, place)
-    queue, start = first.tolist(), cd[ix[0][first]].tolist()
-    key = cd[ix[0]].tolist()  # by place
-    prv, nxt = list(range(-1, k - 1)), list(range(1, k + 1))
-    heap = []
-    inf = math.inf
-    gone = []
-    dead = [False] * k
-    moved = [False] * k
-    q = 0
-    while len(gone) < excess:
-        while q < k and (dead[queue[q]] or key[queue[q]] != start[q]):
-            q += 1
-        while heap and (dead[heap[0][1]] or heap[0][0] != key[heap[0][1]]):
-            heapq.heappop(heap)
-        if heap and (q == k or heap[0] < (start[q], queue[q])):
-            d, p = heap[0]
-            from_heap = True
-        elif q < k:
-            p, d = queue[q], start[q]
-            from_heap = False
-        else:
-            break
-        if d == inf:
-            break
-        if moved[p]:
-            moved[p] = False
-            a, b = prv[p], nxt[p]
-            e = 0.0 + (f1[b] - f1[a]) / s0
-            e += (f2[a] - f2[b]) / s1
-            if e != d:
-                key[p] = e
-                heapq.heappush(heap, (e, p))
-                continue
-        if from_heap:
-            heapq.heappop(heap)
-        else:
-            q += 1
-        dead[p] = True
-        gone.append(row_at[p])
-        a, b = prv[p], nxt[p]
-        nxt[a] = b
-        prv[b] = a
-        moved[a] = True
-        moved[b] = True
+    gone = remove_one_by_one(S, ix, span, _crowding(S, ix, C.shape[1]), excess)
     alive[gone] = False
     return len(gone)

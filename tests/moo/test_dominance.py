@@ -159,23 +159,6 @@ def test_truncation_returns_the_survivors_crowding_exactly(n_obj):
     assert computed >= 10  # copies alone cover the smaller excesses of the second set
 
 
-def test_two_objective_front_removal_is_the_general_removal():
-    """The one-list path of a 2-objective front (f2 order = f1 order reversed) removes the same rows
-    as the general m-list removal, including fronts with runs of equal gaps."""
-    from cell.moo.dominance import _remove_one_by_one, _remove_one_by_one_2d
-
-    rng = np.random.default_rng(5)
-    for f1 in (np.sort(rng.random(90)), np.linspace(0.0, 1.0, 41), np.sort(rng.integers(0, 1000, 60)) / 1e3):
-        f1 = np.unique(f1)
-        C = np.ascontiguousarray(np.stack([f1, 1.0 - np.sqrt(f1)]))
-        ix = np.argsort(C, axis=1, kind="stable")
-        assert np.array_equal(ix[1], ix[0][::-1])
-        for excess in (1, 7, len(f1) // 2, len(f1) - 2):
-            a, b = np.ones(len(f1), dtype=bool), np.ones(len(f1), dtype=bool)
-            assert _remove_one_by_one_2d(C, ix, a, excess) == _remove_one_by_one(C, ix, b, excess)
-            np.testing.assert_array_equal(a, b)
-
-
 @pytest.mark.parametrize("n_obj", [1, 2, 3, 5])
 def test_weakly_dominates_is_every_objective_no_worse(n_obj):
     from cell.moo.dominance import weakly_dominates
