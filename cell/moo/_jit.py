@@ -69,3 +69,62 @@ def remove_one_by_one(S, ix, span, cd, excess):  # pragma: no cover - compiled
                         e += (S[t, nxt[t, u]] - S[t, prv[t, u]]) / span[t]
                     dist[r] = e
     return gone[:ng]
+
+
+@numba.njit(cache=True)
+def sbx_children(C, flat, R, u, eta, swap_below):  # pragma: no cover - compiled
+    """SBX's children in place (see `cell.moo.operators.sbx`): C (2n, n_var) the parents A over B
+    (A[i] in row i, B[i] in row n + i); flat (k,) the crossed entries (flat indices into A); R (n,
+    n_var) float32 the draws that chose them (an entry swaps its children when R < swap_below,
+    float32); u (k,) the spread draws; eta the distribution index."""
+    half = C.size // 2
+    Cf = C.reshape(-1)
+    e = eta + 1.0
+    ie = 1.0 / e
+    Rf = R.reshape(-1)
+    for i in range(flat.size):
+        f = flat[i]
+        a = Cf[f]
+        b = Cf[half + f]
+        y1 = min(a, b)
+        y2 = max(a, b)
+        diff = y2 - y1
+        safe = max(diff, 1e-300)
+        r0 = safe / (y1 * 2.0 + safe)
+        r1 = safe / ((1.0 - y2) * 2.0 + safe)
+        mid = 0.5 * (y1 + y2)
+        c0 = -(_spread(r0, e, ie, u[i]) * (0.5 * diff) - mid)  # as sbx: -0.0 stays -0.0
+        c1 = _spread(r1, e, ie, u[i]) * (0.5 * diff) + mid
+        c0 = min(max(c0, 0.0), 1.0)
+        c1 = min(max(c1, 0.0), 1.0)
+        if Rf[f] < swap_below:
+            c0, c1 = c1, c0
+        Cf[f] = c0
+        Cf[half + f] = c1
+
+
+@numba.njit(cache=True, inline="always")
+def _spread(r, e, ie, u):  # pragma: no cover - compiled
+    """β_q of one child: r = 1/β, e = eta + 1, ie = 1/e, u the draw (sbx's order of operations)."""
+    t = (2.0 - r**e) * u
+    return (min(t, 1.0) * max(1.0 / (2.0 - t), 1.0)) ** ie
+
+
+@numba.njit(cache=True)
+def polynomial_steps(Y, flat, u, eta):  # pragma: no cover - compiled
+    """Polynomial mutation in place (see `cell.moo.operators.polynomial_mutation`): Y (n, n_var),
+    flat (k,) the entries mutated (a repeated entry: the last draw wins, each from the value before
+    mutation), u (k,) their draws, eta the distribution index."""
+    Yf = Y.reshape(-1)
+    x = np.empty(flat.size)
+    for i in range(flat.size):
+        x[i] = Yf[flat[i]]
+    p = eta + 1.0
+    ip = 1.0 / p
+    for i in range(flat.size):
+        low = u[i] < 0.5
+        xy = 1.0 - x[i] if low else x[i]
+        s = 1.0 - abs(1.0 - 2.0 * u[i])
+        step = ((xy**p) * (1.0 - s) + s) ** ip - 1.0
+        step = step * (1.0 if low else -1.0) + x[i]
+        Yf[flat[i]] = min(max(step, 0.0), 1.0)

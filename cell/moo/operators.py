@@ -30,42 +30,10 @@ def sbx(A: np.ndarray, B: np.ndarray, eta: float, prob: float, prob_var: float,
     k = flat.size
     if k == 0:
         return C
-    swap = R.take(flat) < 0.5 * prob_var  # R is uniform on [0, prob_var) where `do` holds
-    u = rng.random(k)
-    a, b = A.take(flat), B.take(flat)
-    y1, y2 = np.minimum(a, b), np.maximum(a, b)
-    diff = y2 - y1
-    # 1/β of each child, β = 1 + 2·(distance to its bound)/diff (`safe`: no 0/0 for equal parents)
-    safe = np.maximum(diff, 1e-300)
-    r = np.empty((2, k))
-    np.multiply(y1, 2.0, out=r[0])
-    np.subtract(1.0, y2, out=r[1])
-    r[1] *= 2.0
-    r += safe
-    np.divide(safe, r, out=r)
-    e = eta + 1.0
-    t = 2.0 - r**e  # α
-    t *= u
-    # β_q^e: α·u up to 1, 1 / (2 − α·u) above (as min(α·u, 1) · max(1, 1 / (2 − α·u)): no masks)
-    q = np.subtract(2.0, t)
-    np.divide(1.0, q, out=q)
-    np.maximum(q, 1.0, out=q)
-    np.minimum(t, 1.0, out=t)
-    t *= q
-    betaq = t ** (1.0 / e)
-    betaq *= 0.5 * diff
-    mid = 0.5 * (y1 + y2)
-    betaq[0] -= mid
-    np.negative(betaq[0], out=betaq[0])  # mid − β_q·diff/2
-    betaq[1] += mid  # mid + β_q·diff/2
-    c = np.minimum(np.maximum(betaq, 0.0, out=betaq), 1.0, out=betaq)
-    # a swapped variable sends the lower child to the second row: move destinations, not values
-    shift = swap * (n * d)
-    Cf = C.reshape(-1)
-    Cf[flat + shift] = c[0]
-    flat += n * d
-    flat -= shift
-    Cf[flat] = c[1]
+    from cell.moo._jit import sbx_children
+
+    # R is uniform on [0, prob_var) where `do` holds: below half of it, the children swap
+    sbx_children(C, flat, R, rng.random(k), float(eta), np.float32(0.5 * prob_var))
     return C
 
 
@@ -88,20 +56,9 @@ def polynomial_mutation(Y: np.ndarray, eta: float, prob_var: float, rng: np.rand
     else:
         flat = np.arange(size)
         u = rng.random(size)
-    x = Y.take(flat)
-    low = u < 0.5
-    p = eta + 1.0
-    xy = np.where(low, 1.0 - x, x)  # 1 − δ1 below, 1 − δ2 above
-    s = np.abs(1.0 - 2.0 * u)
-    s = 1.0 - s  # 2u below, 2(1 − u) above
-    val = xy**p
-    val *= 1.0 - s
-    val += s
-    step = val ** (1.0 / p)
-    step -= 1.0
-    step *= np.where(low, 1.0, -1.0)  # vp − 1 below, 1 − vp above
-    step += x
-    Y.reshape(-1)[flat] = np.minimum(np.maximum(step, 0.0, out=step), 1.0, out=step)
+    from cell.moo._jit import polynomial_steps
+
+    polynomial_steps(Y, flat, u, float(eta))
 
 
 def coello_mutation(X: np.ndarray, rate: float, xl: np.ndarray, xu: np.ndarray, rng: np.random.Generator) -> None:
