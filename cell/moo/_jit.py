@@ -14,28 +14,41 @@ import numpy as np
 
 
 @numba.njit(cache=True)
-def remove_one_by_one(S, ix, span, cd, excess):  # pragma: no cover - compiled
-    """The rows (≤ excess,) int64, in removal order, that "remove one, recompute" takes while the
-    least crowded row is finite (see `cell.moo.dominance._remove_one_by_one`).
+def remove_one_by_one(C, ix, excess):  # pragma: no cover - compiled
+    """Remove one, recompute (`crowding_truncate`'s rule) while the least crowded row is finite:
+    the rows gone (≤ excess,) int64 in removal order, and the crowding distances (n,) float of the
+    rows then left (exactly `_crowding` of them; the others' are stale).
 
-    S : (m, k) float, each objective's values in its order; ix : (m, k) int, the rows in that order;
-    span : (m,) float, each objective's range (+inf for a zero range); cd : (n,) float, the rows'
-    crowding distances (`_crowding(S, ix, n)`, +inf at the ends). The m orders are doubly linked
-    lists; a removal unlinks the row in each and recomputes its neighbours' distances (0.0 + c_0 +
-    c_1 + ..., as `_crowding`); the ends (+inf) never go. The next row is the least (distance,
+    C : (m, n) float, the objectives; ix : (m, k) int, the rows taking part in each objective's
+    order. Crowding as `_crowding`: per objective the gap between a row's neighbours over the
+    objective's range (a zero range adds nothing), summed 0.0 + c_0 + c_1 + ...; +inf at any
+    objective's ends, which never go. The m orders are doubly linked lists; a removal unlinks the
+    row in each and recomputes its neighbours' distances. The next row is the least (distance,
     place in f1 order), by a scan of the f1 order.
     """
     m, k = ix.shape
-    n = cd.shape[0]
+    n = C.shape[1]
+    S = np.empty((m, k))
+    span = np.empty(m)
     at = np.empty((n, m), dtype=np.int64)  # at[row, j]: the row's place in objective j
     prv = np.empty((m, k), dtype=np.int64)
     nxt = np.empty((m, k), dtype=np.int64)
     for j in range(m):
         for p in range(k):
+            S[j, p] = C[j, ix[j, p]]
             at[ix[j, p], j] = p
             prv[j, p] = p - 1
             nxt[j, p] = p + 1
-    dist = cd.copy()
+        span[j] = S[j, k - 1] - S[j, 0]
+        if span[j] <= 0:
+            span[j] = np.inf
+    dist = np.zeros(n)
+    for j in range(m):
+        for p in range(1, k - 1):
+            dist[ix[j, p]] += (S[j, p + 1] - S[j, p - 1]) / span[j]
+    for j in range(m):
+        dist[ix[j, 0]] = np.inf
+        dist[ix[j, k - 1]] = np.inf
     dead = np.zeros(n, dtype=np.bool_)
     gone = np.empty(excess, dtype=np.int64)
     ng = 0
@@ -68,7 +81,7 @@ def remove_one_by_one(S, ix, span, cd, excess):  # pragma: no cover - compiled
                         u = at[r, t]
                         e += (S[t, nxt[t, u]] - S[t, prv[t, u]]) / span[t]
                     dist[r] = e
-    return gone[:ng]
+    return gone[:ng], dist
 
 
 @numba.njit(cache=True)

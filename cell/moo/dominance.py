@@ -225,7 +225,7 @@ def crowding_truncate(F, excess: int) -> np.ndarray:
     one at a time, the least crowded first (ties: the lower in f1, then the lower index), the
     crowding distances recomputed after each removal ("remove one, recompute"), so the survivors
     stay evenly spread: removal by one-shot crowding opens gaps where neighbours go together.
-    A removal changes only its neighbours' distances (the ends, +inf, stay), which `_remove_one_by_one`
+    A removal changes only its neighbours' distances (the ends, +inf, stay), which `_truncate`
     updates; once every remaining row is an end, the distances are recomputed in full.
     """
     return _truncate(as_objectives(F), excess)[0]
@@ -235,19 +235,17 @@ def truncate_with_crowding(F: np.ndarray, excess: int) -> tuple[np.ndarray, np.n
     """`crowding_truncate` of a checked F (`as_objectives`), and the crowding distances (k − excess,)
     of the rows kept, exactly `crowding_distance(F[kept])`, when the one-by-one removal ran (None
     otherwise: nothing or only +inf rows and copies removed, or ends only left at the last)."""
-    kept, C, ix = _truncate(F, excess)
-    if ix is None:
-        return kept, None
-    return kept, _crowding(_sorted(C, ix), ix, C.shape[1])[kept]
+    return _truncate(F, excess)
 
 
 def _truncate(F: np.ndarray, excess: int):
-    """`crowding_truncate` of a checked F: (kept, C, ix), C (m, n) the objectives (+inf as 0) and
-    ix (m, k − excess) the kept rows in each objective's order when the one-by-one removal ran
-    (else C and ix are None)."""
+    """`truncate_with_crowding` of a checked F. The one-by-one removal is the compiled kernel
+    `cell.moo._jit.remove_one_by_one` (doubly linked objective orders, a removal recomputing its
+    neighbours' distances by the same sum in the same order as `_crowding`): in plain Python a
+    removal cost a few microseconds, compiled well under one."""
     n = len(F)
     if excess <= 0:
-        return np.arange(n), None, None
+        return np.arange(n), None
     alive = np.ones(n, dtype=bool)
     finite = _finite_rows(F)
     G = _finite_or_zero(F)
@@ -263,36 +261,22 @@ def _truncate(F: np.ndarray, excess: int):
         excess -= gone.size
     m = len(C)
     if excess <= 0:
-        return np.flatnonzero(alive), None, None
+        return np.flatnonzero(alive), None
     if first:
         ix = ix[alive[ix]].reshape(m, -1)
-    excess -= _remove_one_by_one(C, ix, alive, excess)
-    ix = ix[alive[ix]].reshape(m, -1)
+    from cell.moo._jit import remove_one_by_one
+
+    gone, cd = remove_one_by_one(C, ix, excess)
+    alive[gone] = False
+    excess -= len(gone)
     if excess <= 0:
-        return np.flatnonzero(alive), C, ix
+        kept = np.flatnonzero(alive)
+        return kept, cd[kept]
+    ix = ix[alive[ix]].reshape(m, -1)
     while excess > 0:  # only ends (+inf) left: each removal moves an end, so recompute in full
         cd = _crowding(_sorted(C, ix), ix, n)
         rows = ix[0]
         alive[rows[np.argmin(cd[rows])]] = False
         excess -= 1
         ix = ix[alive[ix]].reshape(m, -1)
-    return np.flatnonzero(alive), None, None
-
-
-def _remove_one_by_one(C: np.ndarray, ix: np.ndarray, alive: np.ndarray, excess: int) -> int:
-    """Remove up to `excess` rows (in `alive`, in place) one at a time, least crowded first (ties:
-    the lower place in f1 order), while the least crowded is finite; returns how many went.
-
-    C : (m, n) C-contiguous objectives; ix : (m, k) the alive rows in each objective's order. The
-    loop is the compiled kernel `cell.moo._jit.remove_one_by_one` (doubly linked objective orders,
-    a removal recomputing its neighbours' distances with the same sum in the same order as
-    `_crowding`): in plain Python a removal cost a few microseconds, compiled well under one.
-    """
-    from cell.moo._jit import remove_one_by_one
-
-    S = _sorted(C, ix)
-    span = S[:, -1] - S[:, 0]
-    span[span <= 0] = np.inf
-    gone = remove_one_by_one(S, ix, span, _crowding(S, ix, C.shape[1]), excess)
-    alive[gone] = False
-    return len(gone)
+    return np.flatnonzero(alive), None
