@@ -17,10 +17,10 @@ import numpy as np
 def remove_one_by_one(C, ix, excess):  # pragma: no cover - compiled
     """Remove one, recompute (`crowding_truncate`'s rule) while the least crowded row is finite:
     the rows gone (≤ excess,) int64 in removal order, and the crowding distances (n,) float of the
-    rows then left (exactly `_crowding` of them; the others' are stale).
+    rows then left (exactly `crowding` of them; the others' are stale).
 
     C : (m, n) float, the objectives; ix : (m, k) int, the rows taking part in each objective's
-    order. Crowding as `_crowding`: per objective the gap between a row's neighbours over the
+    order. Crowding as `crowding`: per objective the gap between a row's neighbours over the
     objective's range (a zero range adds nothing), summed 0.0 + c_0 + c_1 + ...; +inf at any
     objective's ends, which never go. The m orders are doubly linked lists; a removal unlinks the
     row in each and recomputes its neighbours' distances. The next row is the least (distance,
@@ -141,3 +141,48 @@ def polynomial_steps(Y, flat, u, eta):  # pragma: no cover - compiled
         step = ((xy**p) * (1.0 - s) + s) ** ip - 1.0
         step = step * (1.0 if low else -1.0) + x[i]
         Yf[flat[i]] = min(max(step, 0.0), 1.0)
+
+
+@numba.njit(cache=True)
+def crowding(F, groups):  # pragma: no cover - compiled
+    """Crowding distances (n,) of the rows of F (n, m) finite, within each group of `groups` (n,)
+    (see `cell.moo.dominance.crowding_distance`): a row identical to an earlier row of its group
+    gets 0 and is left out; the others, per objective in their order (value, then index), the gap
+    between their neighbours over the group's range (a zero range adds nothing), summed 0.0 + c_0 +
+    c_1 + ...; +inf at a group's ends in any objective."""
+    n, m = F.shape
+    dist = np.zeros(n)
+    order = np.argsort(groups, kind="mergesort")
+    s = 0
+    while s < n:
+        e = s + 1
+        while e < n and groups[order[e]] == groups[order[s]]:
+            e += 1
+        rows = order[s:e]  # the group, by index
+        by0 = rows[np.argsort(F[rows, 0], kind="mergesort")]
+        keep = np.ones(e - s, dtype=np.bool_)
+        for a in range(e - s):  # identical rows lie in a run of equal f1, the earliest first
+            b = a + 1
+            while b < e - s and F[by0[b], 0] == F[by0[a], 0]:
+                if keep[b]:
+                    same = True
+                    for j in range(1, m):
+                        if F[by0[b], j] != F[by0[a], j]:
+                            same = False
+                            break
+                    keep[b] = not same
+                b += 1
+        mem = np.sort(by0[keep])
+        k = mem.size
+        for j in range(m):
+            v = F[mem, j]
+            o = np.argsort(v, kind="mergesort")
+            span = v[o[k - 1]] - v[o[0]]
+            if span <= 0:
+                span = np.inf
+            for p in range(1, k - 1):
+                dist[mem[o[p]]] += (v[o[p + 1]] - v[o[p - 1]]) / span
+            dist[mem[o[0]]] = np.inf
+            dist[mem[o[k - 1]]] = np.inf
+        s = e
+    return dist

@@ -122,99 +122,30 @@ def crowding_distance(F, groups=None) -> np.ndarray:
     group gets 0 and is left out of its neighbours' gaps (as pymoo), so copies of a front's end
     do not all inherit its +inf.
     """
-    F = _finite_or_zero(as_objectives(F))
-    C = np.ascontiguousarray(F.T)
-    if groups is None:
-        ix = np.argsort(C, axis=1, kind="stable")
-        copy = _copies_in_order(F, None, ix[0])
-        if copy is not None:
-            ix = ix[~copy[ix]].reshape(len(C), -1)
-        return _crowding(_sorted(C, ix), ix, len(F))
-    groups = np.asarray(groups)
-    ix = _group_orders(C, groups)
-    copy = _copies_in_order(F, groups, ix[0])
-    if copy is not None:
-        ix = ix[~copy[ix]].reshape(len(C), -1)
-    sg = groups[ix[0]]
-    start = np.ones(ix.shape[1], dtype=bool)
-    start[1:] = sg[1:] != sg[:-1]
-    return _crowding(_sorted(C, ix), ix, len(F), start)
+    from cell.moo._jit import crowding
+
+    F = np.ascontiguousarray(_finite_or_zero(as_objectives(F)))
+    return crowding(F, np.zeros(len(F), dtype=np.int64) if groups is None else np.asarray(groups))
 
 
 def _finite_or_zero(F: np.ndarray) -> np.ndarray:
     return F if _finite_rows(F) is None else np.where(np.isfinite(F), F, 0.0)
 
 
-def _group_orders(C: np.ndarray, groups: np.ndarray) -> np.ndarray:
-    """(m, n) int: per objective j, the rows ordered by group, then by C[j], then by index (each
-    row of the result is `np.lexsort((C[j], groups))`)."""
-    ix = np.argsort(C, axis=1, kind="stable")
-    by_group = np.argsort(groups[ix], axis=1, kind="stable")
-    return ix.reshape(-1)[by_group + ix.shape[1] * np.arange(len(ix))[:, None]]
-
-
-def _copies_in_order(F: np.ndarray, groups: np.ndarray | None, order: np.ndarray) -> np.ndarray | None:
-    """`_copies(F, groups)`, or None when there are none. `order` : the rows by group then by the
-    first objective; identical rows of a group lie within a run of equal first objectives there, so
-    no equal neighbours in `order` (the common case) means no copies."""
+def _copies_in_order(F: np.ndarray, order: np.ndarray) -> np.ndarray | None:
+    """(n,) bool, the rows identical to an earlier row, or None when there are none. `order` : the
+    rows by the first objective; identical rows lie within a run of equal first objectives there,
+    so no equal neighbours in `order` (the common case) means no copies."""
     f = F[order, 0]
-    same = f[1:] == f[:-1]
-    if groups is not None:
-        g = groups[order]
-        same &= g[1:] == g[:-1]
-    if not same.any():
+    if not (f[1:] == f[:-1]).any():
         return None
-    copy = _copies(F, np.zeros(len(F), dtype=np.int64) if groups is None else groups)
-    return copy if copy.any() else None
-
-
-def _copies(F: np.ndarray, groups: np.ndarray) -> np.ndarray:
-    """(n,) bool: rows identical to an earlier row of the same group."""
-    order = np.lexsort((*F.T[::-1], groups))
-    S, g = F[order], groups[order]
+    order = np.lexsort(F.T[::-1])
+    S = F[order]
     same = np.zeros(len(F), dtype=bool)
-    same[1:] = (S[1:] == S[:-1]).all(axis=1) & (g[1:] == g[:-1])
+    same[1:] = (S[1:] == S[:-1]).all(axis=1)
     copy = np.zeros(len(F), dtype=bool)
     copy[order] = same
-    return copy
-
-
-def _sorted(C: np.ndarray, ix: np.ndarray) -> np.ndarray:
-    """(m, k) values C[j, ix[j]]: each objective in its order. C : (m, n) C-contiguous."""
-    return C.reshape(-1)[ix + C.shape[1] * np.arange(len(C))[:, None]]
-
-
-def _crowding(S: np.ndarray, ix: np.ndarray, n: int, start: np.ndarray | None = None) -> np.ndarray:
-    """Crowding distance (n,) of the rows in `ix`, 0 for the others.
-
-    ix : (m, k) int, per objective j the rows ordered by group, then by objective j; S : (m, k) their
-    values (`_sorted`). start : (k,) bool marking each group's first place (groups lie in the same
-    places in every row of ix); None: one group (the truncation's fast path). Objectives are summed
-    in order, 0 + c_0 + c_1 + ..., by one `bincount`.
-    """
-    m, k = ix.shape
-    if k == 0:
-        return np.zeros(n)
-    if start is None:
-        span = S[:, -1] - S[:, 0]
-        span[span <= 0] = np.inf  # a zero range adds nothing
-        gap = S[:, 2:] - S[:, :-2]
-        gap /= span[:, None]
-        dist = np.bincount(ix[:, 1:-1].ravel(), weights=gap.ravel(), minlength=n) if k > 2 else np.zeros(n)
-        dist[ix[:, 0]] = np.inf
-        dist[ix[:, -1]] = np.inf
-        return dist
-    end = np.ones(k, dtype=bool)
-    end[:-1] = start[1:]
-    ends = start | end
-    gid = np.cumsum(start) - 1
-    span = (S[:, end] - S[:, start])[:, gid]
-    span[span <= 0] = np.inf
-    gap = np.zeros((m, k))
-    gap[:, 1:-1] = S[:, 2:] - S[:, :-2]
-    gap /= span
-    gap[:, ends] = np.inf
-    return np.bincount(ix.ravel(), weights=gap.ravel(), minlength=n)
+    return copy if copy.any() else None
 
 
 def crowding_truncate(F, excess: int) -> np.ndarray:
@@ -241,7 +172,7 @@ def truncate_with_crowding(F: np.ndarray, excess: int) -> tuple[np.ndarray, np.n
 def _truncate(F: np.ndarray, excess: int):
     """`truncate_with_crowding` of a checked F. The one-by-one removal is the compiled kernel
     `cell.moo._jit.remove_one_by_one` (doubly linked objective orders, a removal recomputing its
-    neighbours' distances by the same sum in the same order as `_crowding`): in plain Python a
+    neighbours' distances by the same sum in the same order as `crowding_distance`): in plain Python a
     removal cost a few microseconds, compiled well under one."""
     n = len(F)
     if excess <= 0:
@@ -252,7 +183,7 @@ def _truncate(F: np.ndarray, excess: int):
     C = np.ascontiguousarray(G.T)
     ix = np.argsort(C, axis=1, kind="stable")
     first = [] if finite is None else [np.flatnonzero(~finite)]
-    copy = _copies_in_order(G, None, ix[0])
+    copy = _copies_in_order(G, ix[0])
     if copy is not None:
         first.append(np.flatnonzero(copy))
     for rows in first:
@@ -264,7 +195,7 @@ def _truncate(F: np.ndarray, excess: int):
         return np.flatnonzero(alive), None
     if first:
         ix = ix[alive[ix]].reshape(m, -1)
-    from cell.moo._jit import remove_one_by_one
+    from cell.moo._jit import crowding, remove_one_by_one
 
     gone, cd = remove_one_by_one(C, ix, excess)
     alive[gone] = False
@@ -274,7 +205,9 @@ def _truncate(F: np.ndarray, excess: int):
         return kept, cd[kept]
     ix = ix[alive[ix]].reshape(m, -1)
     while excess > 0:  # only ends (+inf) left: each removal moves an end, so recompute in full
-        cd = _crowding(_sorted(C, ix), ix, n)
+        cd = np.zeros(n)
+        rows = np.flatnonzero(alive)
+        cd[rows] = crowding(G[rows], np.zeros(len(rows), dtype=np.int64))
         rows = ix[0]
         alive[rows[np.argmin(cd[rows])]] = False
         excess -= 1
