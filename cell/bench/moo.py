@@ -21,8 +21,9 @@ import numpy as np
 
 from cell.errors import InputError, UnknownName
 from cell.moo import ARTICLE, ARTICLE_PROBLEMS, PROBLEMS, VARIANTS, get_problem, indicators, minimize
-from cell.moo.dominance import crowding_truncate
+from cell.moo.dominance import crowding_distance, crowding_truncate
 from cell.moo.minimize import default_variant
+from cell.moo.operators import polynomial_mutation, sbx
 
 #: Columns of the default table: both MOPSOs (the default and the article's), NSGA-II, MOGWO.
 DEFAULT_COLUMNS = ("mopso", "mopso:coello", "nsga2", "mogwo")
@@ -91,8 +92,7 @@ def run_benchmark(problems=ARTICLE_PROBLEMS, columns=DEFAULT_COLUMNS, *, runs: i
 
     from tqdm import tqdm
 
-    # untimed: loads the compiled kernels (numba, cell.moo._jit) so no run's time holds that first-call cost
-    crowding_truncate(np.linspace(0.0, 1.0, 8)[:, None] * [1.0, -1.0], 1)
+    _warm_up()
     records = {name: {c: [] for c in columns} for name in problems}
     first_sets = {name: {} for name in problems}
     start = time.perf_counter()
@@ -126,6 +126,18 @@ def run_benchmark(problems=ARTICLE_PROBLEMS, columns=DEFAULT_COLUMNS, *, runs: i
                                                for c in columns},
               "front_points": front_points, "hv_ref": {n: refs[n].tolist() for n in names}}
     return Benchmark(records, summary, first_sets, fronts, refs, wall, config)
+
+
+def _warm_up() -> None:
+    """Call each compiled kernel of cell.moo (numba, `cell.moo._jit`) once, untimed, so no run's time
+    holds its first-call cost (numba's import and the kernels' load from the on-disk cache, ~0.5 s;
+    their compilation, ~8 s CPU, when the cache is cold)."""
+    front = np.linspace(0.0, 1.0, 8)[:, None] * [1.0, -1.0]
+    crowding_truncate(front, 2)
+    crowding_distance(front)
+    rng = np.random.default_rng(0)
+    Z = rng.random((4, 3))
+    polynomial_mutation(sbx(Z, Z[::-1].copy(), 15.0, 1.0, 1.0, rng), 20.0, 1.0, rng)
 
 
 @dataclasses.dataclass(frozen=True)
