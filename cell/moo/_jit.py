@@ -28,6 +28,8 @@ def remove_one_by_one(C, ix, excess):  # pragma: no cover - compiled
     """
     m, k = ix.shape
     n = C.shape[1]
+    if k == 0:
+        return np.empty(0, dtype=np.int64), np.zeros(n)
     S = np.empty((m, k))
     span = np.empty(m)
     at = np.empty((n, m), dtype=np.int64)  # at[row, j]: the row's place in objective j

@@ -177,6 +177,8 @@ def _truncate(F: np.ndarray, excess: int):
     n = len(F)
     if excess <= 0:
         return np.arange(n), None
+    if excess > n:
+        raise InputError(f"cannot remove {excess} of {n} rows")
     alive = np.ones(n, dtype=bool)
     finite = _finite_rows(F)
     G = _finite_or_zero(F)

@@ -90,6 +90,15 @@ def test_crowding_gives_copies_zero_so_a_front_end_is_not_kept_twice():
     np.testing.assert_allclose(cd[[0, 2, 3, 4]], crowding_distance(F[[0, 2, 3, 4]]))
 
 
+def test_crowding_truncate_of_more_rows_than_there_are_is_an_input_error():
+    from cell.moo.dominance import crowding_truncate
+
+    for F in (np.full((3, 2), np.inf), np.random.default_rng(0).random((5, 3))):
+        with pytest.raises(InputError, match="cannot remove"):
+            crowding_truncate(F, len(F) + 1)
+    assert crowding_truncate(np.full((3, 2), np.inf), 3).size == 0  # all of them: nothing left
+
+
 def test_crowding_truncate_keeps_the_ends_and_spreads_the_rest():
     from cell.moo.dominance import crowding_truncate
 
