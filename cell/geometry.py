@@ -83,6 +83,15 @@ def cross(a, b) -> np.ndarray:
     return out
 
 
+def segment_distance(p, a, b) -> np.ndarray:
+    """m, distance from points p to segments a–b (each (..., 3), broadcast over the leading axes,
+    a zero-length segment a point) → (...)."""
+    p, a, b = (np.asarray(x, dtype=float) for x in (p, a, b))
+    ab = b - a
+    t = np.clip(((p - a) * ab).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-18), 0.0, 1.0)
+    return np.linalg.norm(p - (a + t[..., None] * ab), axis=-1)
+
+
 def perpendicular_basis(axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Two unit vectors (..., 3) each, u and v = axes × u, perpendicular to unit `axes` (..., 3) and
     to each other (a right-handed frame u, v, axis up to order). u is axes × x̂, or axes × ŷ where

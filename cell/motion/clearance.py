@@ -33,6 +33,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
+from cell.geometry import segment_distance
 from cell.motion.sweep import geometry_radii
 from cell.reach.collision import capsule
 from cell.reach.robots import Robot
@@ -137,10 +138,7 @@ def clearances(robot: Robot, oMbase: np.ndarray, Q: np.ndarray, parts) -> dict[s
     # less the link-step bound to the anchors on either side: beyond it no sample between can be
     # the minimum, and the sphere's bound does.
     centre, half = seg.mean(axis=2), 0.5 * np.linalg.norm(ends[:, 1] - ends[:, 0], axis=1)
-    ab = b - a
-    t = np.clip(((centre[:, :, None] - a) * ab).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-18), 0.0, 1.0)
-    bound = (np.linalg.norm(centre[:, :, None] - (a + t[..., None] * ab), axis=-1)
-             - (half + around)[None, :, None] - r)
+    bound = segment_distance(centre[:, :, None], a, b) - (half + around)[None, :, None] - r
 
     upper, first = np.empty(len(parts)), {}
     for region, cols in regions.items():

@@ -28,6 +28,7 @@ import numpy as np
 import pinocchio as pin
 
 from cell.errors import NoPath, SettingsError, StartError
+from cell.geometry import segment_distance
 from cell.motion.clearance import clearances
 from cell.motion.sweep import frame_radii, link_radii
 from cell.motion.timing import Timed, time_path
@@ -180,15 +181,13 @@ def _near_person(robot: Robot, oMbase: np.ndarray, parts, distance: float):
     a = np.array([p.a for p in parts], dtype=float)
     b = np.array([p.b for p in parts], dtype=float)
     r = np.array([p.radius for p in parts], dtype=float)
-    ab = b - a
     radii = frame_radii(robot, robot.tcp_frame_id)
     data = robot.model.createData()
 
     def gap(q) -> float:
         pin.framesForwardKinematics(robot.model, data, q)
         tcp = oMbase[:3, :3] @ data.oMf[robot.tcp_frame_id].translation + oMbase[:3, 3]
-        t = np.clip(((tcp - a) * ab).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-18), 0, 1)
-        return float(np.min(np.linalg.norm(tcp - (a + t[:, None] * ab), axis=-1) - r)) - distance
+        return float(np.min(segment_distance(tcp, a, b) - r)) - distance
 
     def near(Q):
         cum = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(Q, axis=0)) @ radii)])

@@ -198,15 +198,12 @@ def _nodes(grid: np.ndarray) -> np.ndarray:
 
 
 def _stretch(robot: Robot, path, s: np.ndarray) -> np.ndarray:
-    """(n,) m per unit of s: |J(q(s)) q'(s)|, the TCP's speed along the path at ṡ = 1."""
+    """(n,) m per unit of s: |J(q(s)) q'(s)|, the TCP's speed along the path at ṡ = 1 (J: the TCP
+    origin's linear velocity Jacobian, base frame axes)."""
     q, dq, data = path(s), path(s, 1), robot.model.createData()
-    return np.array([np.linalg.norm(_tcp_jacobian(robot, data, q[i]) @ dq[i]) for i in range(len(s))])
-
-
-def _tcp_jacobian(robot: Robot, data, q: np.ndarray) -> np.ndarray:
-    """(3, nq) linear velocity Jacobian of the TCP origin, base frame axes (`data` is scratch)."""
-    return pin.computeFrameJacobian(robot.model, data, q, robot.tcp_frame_id,
-                                    pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3]
+    return np.array([np.linalg.norm(pin.computeFrameJacobian(
+        robot.model, data, q[i], robot.tcp_frame_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3] @ dq[i])
+        for i in range(len(s))])
 
 
 def _link_steps(radii: np.ndarray, q: np.ndarray, step: float) -> np.ndarray:

@@ -49,6 +49,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from cell.geometry import segment_distance
 from cell.reach import ik
 
 
@@ -128,9 +129,7 @@ def _bounds(gm, gd, first: np.ndarray, second: np.ndarray) -> np.ndarray:
         half = getattr(shape, "halfLength", 0.0)
         a[n], b[n], r[n] = oMb.act(np.array([0.0, 0.0, -half])), oMb.act(np.array([0.0, 0.0, half])), shape.radius
     i, j = np.searchsorted(robot, first), np.searchsorted(body, second)
-    p, ab = centre[i], b[j] - a[j]
-    t = np.clip(((p - a[j]) * ab).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-18), 0.0, 1.0)
-    return np.linalg.norm(p - a[j] - t[:, None] * ab, axis=1) - radius[i] - r[j]
+    return segment_distance(centre[i], a[j], b[j]) - radius[i] - r[j]
 
 
 def posture_score(margin: float, manip: float, distance: float, torque: float, settings,
