@@ -269,15 +269,38 @@ class _DTLZ(Problem):
     def _g_rastrigin(self, Y):
         """DTLZ1's and DTLZ3's multimodal g: 100 (k + Σ ((y − ½)² − cos 20π(y − ½))); 0 at y = ½."""
         Y = Y - 0.5
-        return 100.0 * (Y.shape[1] + (Y**2 - np.cos(20.0 * np.pi * Y)).sum(axis=1))
+        c = np.cos(np.multiply(Y, 20.0 * np.pi))
+        Y *= Y
+        Y -= c
+        g = Y.sum(axis=1)
+        g += Y.shape[1]
+        g *= 100.0
+        return g
+
+    @staticmethod
+    def _g_sphere(Y):
+        """DTLZ2's g: Σ (y − ½)²; 0 at y = ½."""
+        Y = Y - 0.5
+        Y *= Y
+        return Y.sum(axis=1)
+
+    @staticmethod
+    def _products(a, b):
+        """F (n, M): fᵢ = Π_{j < M−1−i} aⱼ · b_{M−1−i} (no b for i = 0), from a, b (n, M − 1); the
+        shape of every DTLZ front (DTLZ1: a = p, b = 1 − p; the sphere: cos and sin of p π/2).
+        In-place columns: a few µs less than cumprod and reversed copies, the same products."""
+        n, m = a.shape
+        F = np.empty((n, m + 1))
+        F[:, m] = 1.0
+        for j in range(m):
+            np.multiply(F[:, m - j], a[:, j], out=F[:, m - 1 - j])
+        F[:, 1:] *= b[:, ::-1]
+        return F
 
     def _sphere(self, P, g):
         """fᵢ = (1 + g) Π_{j < M−1−i} cos(pⱼ π/2) · sin(p_{M−1−i} π/2) (no sine for i = 0): ‖f‖ = 1 + g."""
-        M = self.n_obj
-        c = np.ones((len(P), M))
-        np.cumprod(np.cos(0.5 * np.pi * P), axis=1, out=c[:, 1:])
-        F = c[:, ::-1].copy()
-        F[:, 1:] *= np.sin(0.5 * np.pi * P[:, ::-1])
+        A = np.multiply(P, 0.5 * np.pi)
+        F = self._products(np.cos(A), np.sin(A))
         F *= (1.0 + g)[:, None]
         return F
 
@@ -298,10 +321,7 @@ class DTLZ1(_DTLZ):
     def _evaluate(self, X):
         M = self.n_obj
         P = X[:, : M - 1]
-        c = np.ones((len(X), M))
-        np.cumprod(P, axis=1, out=c[:, 1:])
-        F = c[:, ::-1].copy()
-        F[:, 1:] *= 1.0 - P[:, ::-1]
+        F = self._products(P, 1.0 - P)
         F *= (0.5 * (1.0 + self._g_rastrigin(X[:, M - 1:])))[:, None]
         return F
 
@@ -319,7 +339,7 @@ class DTLZ2(_DTLZ):
 
     def _evaluate(self, X):
         M = self.n_obj
-        return self._sphere(X[:, : M - 1], ((X[:, M - 1:] - 0.5) ** 2).sum(axis=1))
+        return self._sphere(X[:, : M - 1], self._g_sphere(X[:, M - 1:]))
 
     def pareto_front(self, n: int = 1000) -> np.ndarray:
         return self._sphere_front(n)
@@ -343,7 +363,7 @@ class DTLZ4(DTLZ2):
 
     def _evaluate(self, X):
         M = self.n_obj
-        return self._sphere(X[:, : M - 1] ** 100.0, ((X[:, M - 1:] - 0.5) ** 2).sum(axis=1))
+        return self._sphere(X[:, : M - 1] ** 100.0, self._g_sphere(X[:, M - 1:]))
 
 
 class DTLZ7(_DTLZ):
