@@ -188,3 +188,200 @@ def crowding(F, groups):  # pragma: no cover - compiled
             dist[mem[o[k - 1]]] = np.inf
         s = e
     return dist
+
+
+@numba.njit(cache=True)
+def pareto_rank(F):  # pragma: no cover - compiled
+    """Non-dominated sorting (see `cell.moo.dominance.non_dominated_rank`): the front (n,) int64 of
+    each row of F (n, m), identical rows sharing one; rows holding +inf ranked after every finite
+    row, among themselves (their fronts numbered on from the last finite one)."""
+    n = F.shape[0]
+    finite = np.ones(n, dtype=np.bool_)
+    for i in range(n):
+        for j in range(F.shape[1]):
+            if F[i, j] == np.inf:
+                finite[i] = False
+                break
+    rank = np.zeros(n, dtype=np.int64)
+    fin = np.flatnonzero(finite)
+    if fin.size == 0 or fin.size == n:
+        _rank_rows(F, np.arange(n), rank, 0)
+    else:
+        k = _rank_rows(F, fin, rank, 0)
+        _rank_rows(F, np.flatnonzero(~finite), rank, k)
+    return rank
+
+
+@numba.njit(cache=True)
+def _rank_rows(F, rows, rank, base):  # pragma: no cover - compiled
+    """Efficient non-dominated sort with binary search (Zhang, Tian, Cheng & Jin 2015) of F's
+    `rows`: taken in lexicographic order (a row's dominators all come before it), each joins the
+    first front holding none of its dominators, found by bisection (a front without one has no
+    later front with one). A front's members are checked newest first; in two objectives the
+    newest (the least f2) alone decides. Writes rank[rows] = base + front; returns the fronts' count."""
+    n = rows.size
+    m = F.shape[1]
+    order = rows.copy()
+    for j in range(m - 1, -1, -1):  # stable sorts, least significant objective first
+        order = order[np.argsort(F[order, j], kind="mergesort")]
+    last = np.empty(n, dtype=np.int64)  # per front: the place (in order) of its newest member
+    prev = np.empty(n, dtype=np.int64)  # per place: the front's member before it, -1 at the first
+    nf = 0
+    for i in range(n):
+        p = order[i]
+        lo = 0
+        hi = nf
+        while lo < hi:
+            mid = (lo + hi) // 2
+            q = last[mid]
+            beaten = False
+            while q >= 0:
+                r = order[q]
+                le = True
+                lt = False
+                for j in range(m):
+                    if F[r, j] > F[p, j]:
+                        le = False
+                        break
+                    if F[r, j] < F[p, j]:
+                        lt = True
+                if le and lt:
+                    beaten = True
+                    break
+                q = -1 if m == 2 else prev[q]
+            if beaten:
+                lo = mid + 1
+            else:
+                hi = mid
+        if lo == nf:
+            prev[i] = -1
+            nf += 1
+        else:
+            prev[i] = last[lo]
+        last[lo] = i
+        rank[p] = base + lo
+    return nf
+
+
+@numba.njit(cache=True)
+def truncate(F, excess):  # pragma: no cover - compiled
+    """`crowding_truncate`'s rule on F (n, m) float (+inf allowed), 0 < excess <= n: +inf rows go
+    first (by index), then copies of an earlier row (by index), then `remove_one_by_one`, then, once
+    only ends are left, one row a round, the least crowded (crowding recomputed in full; ties: f1
+    order). Returns alive (n,) bool, the rows kept; cd (n,) float, their crowding distances (of the
+    rows kept; exactly `crowding`) when `exact`, else zeros; exact, True when the one-by-one removal
+    ran and finished the cut."""
+    n, m = F.shape
+    alive = np.ones(n, dtype=np.bool_)
+    G = F.copy()
+    for i in range(n):
+        for j in range(m):
+            if G[i, j] == np.inf:
+                G[i, j] = 0.0
+                if alive[i] and excess > 0:
+                    alive[i] = False
+                    excess -= 1
+    C = np.ascontiguousarray(G.T)
+    ix = np.empty((m, n), dtype=np.int64)
+    for j in range(m):
+        ix[j] = np.argsort(C[j], kind="mergesort")
+    copy = np.zeros(n, dtype=np.bool_)
+    s = 0
+    while s < n:  # identical rows lie in a run of equal f1, by index
+        e = s + 1
+        while e < n and C[0, ix[0, e]] == C[0, ix[0, s]]:
+            e += 1
+        for b in range(s + 1, e):
+            for a in range(s, b):
+                same = True
+                for j in range(1, m):
+                    if C[j, ix[0, a]] != C[j, ix[0, b]]:
+                        same = False
+                        break
+                if same:
+                    copy[ix[0, b]] = True
+                    break
+        s = e
+    for i in range(n):
+        if copy[i] and alive[i] and excess > 0:
+            alive[i] = False
+            excess -= 1
+    zeros = np.zeros(n)
+    if excess <= 0:
+        return alive, zeros, False
+    gone, cd = remove_one_by_one(C, _alive_orders(ix, alive), excess)
+    for r in gone:
+        alive[r] = False
+    excess -= gone.size
+    if excess <= 0:
+        return alive, cd, True
+    while excess > 0:  # only ends (+inf) left: each removal moves an end, so recompute in full
+        rows = np.flatnonzero(alive)
+        cd = np.zeros(n)
+        cd[rows] = crowding(G[rows], np.zeros(rows.size, dtype=np.int64))
+        best = -1
+        for r in ix[0]:
+            if alive[r] and (best < 0 or cd[r] < cd[best]):
+                best = r
+        alive[best] = False
+        excess -= 1
+    return alive, zeros, False
+
+
+@numba.njit(cache=True)
+def _alive_orders(ix, alive):  # pragma: no cover - compiled
+    """ix (m, n) with the dead rows dropped from each order: (m, alive count)."""
+    m, n = ix.shape
+    k = 0
+    for r in range(n):
+        k += alive[r]
+    out = np.empty((m, k), dtype=np.int64)
+    for j in range(m):
+        q = 0
+        for p in range(n):
+            if alive[ix[j, p]]:
+                out[j, q] = ix[j, p]
+                q += 1
+    return out
+
+
+@numba.njit(cache=True)
+def survive(F, N, keys):  # pragma: no cover - compiled
+    """NSGA-II's survival (see `cell.moo.nsga2._survive`) of the rows of F (n, m) float (+inf
+    allowed), N <= n, keys (N,) the random tie-breaks: whole fronts, the one that fits only partly
+    cut by `truncate`; returns the N rows kept, sorted by (front, crowding descending, key), and
+    their crowding distances within their fronts (+inf entries counted as 0)."""
+    n, m = F.shape
+    rank = pareto_rank(F)
+    count = np.bincount(rank)
+    last = 0
+    total = count[0]
+    while total < N:
+        last += 1
+        total += count[last]
+    whole = np.flatnonzero(rank < last)
+    cut = np.flatnonzero(rank == last)
+    G = F.copy()
+    for i in range(n):
+        for j in range(m):
+            if G[i, j] == np.inf:
+                G[i, j] = 0.0
+    excess = whole.size + cut.size - N
+    if excess > 0:
+        alive, cd_cut, exact = truncate(F[cut], excess)
+        kept = np.flatnonzero(alive)
+    else:
+        kept = np.arange(cut.size)
+        exact = False
+    pool = np.concatenate((whole, cut[kept]))
+    g = rank[pool]
+    cd = np.empty(N)
+    cd[: whole.size] = crowding(G[whole], rank[whole])
+    if exact:
+        cd[whole.size:] = cd_cut[kept]
+    else:
+        cd[whole.size:] = crowding(G[cut[kept]], np.zeros(kept.size, dtype=np.int64))
+    best = np.argsort(keys, kind="mergesort")  # np.lexsort((keys, -cd, g)): stable sorts, last key first
+    best = best[np.argsort(-cd[best], kind="mergesort")]
+    best = best[np.argsort(g[best], kind="mergesort")]
+    return pool[best], cd[best]

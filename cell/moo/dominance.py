@@ -1,13 +1,14 @@
-"""Pareto dominance on moocore: non-dominated filtering, non-dominated sorting, crowding distance.
+"""Pareto dominance: non-dominated filtering, non-dominated sorting, crowding distance.
 
 Every objective is minimised. Point a dominates b when a <= b in every objective and a < b in at
 least one; identical points do not dominate each other. A row holding `+inf` is a degenerate,
 infinitely bad point: it is dominated by every all-finite row (whatever its other entries), and
 such rows are compared with one another only when no finite row exists. NaN and `-inf` are errors.
 
-Every function takes `F : (n, n_obj) float` (a 1-D array is one objective) and is exact for any n;
-the sorting is moocore's C code (`is_nondominated`, `pareto_rank`: O(n log n) in two and three
-objectives), which is what the engine's hot loops call too — there is no second implementation.
+Every function takes `F : (n, n_obj) float` (a 1-D array is one objective) and is exact for any n.
+The filtering is moocore's C code (`is_nondominated`, O(n log n) in two and three objectives); the
+sorting, the crowding distance and the truncation are the compiled kernels of `cell.moo._jit`, which
+the engine's hot loops call too — there is no second implementation.
 """
 
 from __future__ import annotations
@@ -86,29 +87,17 @@ def unique_non_dominated(F) -> np.ndarray:
     return np.flatnonzero(_nd_split(as_objectives(F), keep_weakly=False))
 
 
-def _rank(F: np.ndarray) -> np.ndarray:
-    n, m = F.shape
-    if n == 0:
-        return np.zeros(0, dtype=np.int64)
-    if m == 1:
-        return np.unique(F[:, 0], return_inverse=True)[1].astype(np.int64).ravel()
-    return np.asarray(moocore.pareto_rank(F), dtype=np.int64)
-
-
 def non_dominated_rank(F) -> np.ndarray:
     """Non-dominated sorting: the index (n,) int64 of each row's front, 0 = the non-dominated set.
 
     Front k+1 is the non-dominated set once fronts 0..k are removed; identical rows share a front.
     Rows holding +inf come after every finite row (their fronts numbered on from the last finite one).
+    The compiled kernel `cell.moo._jit.pareto_rank` (efficient non-dominated sort, O(n log n) in two
+    objectives), which NSGA-II's survival calls too.
     """
-    F = as_objectives(F)
-    finite = _finite_rows(F)
-    if finite is None or not finite.any():
-        return _rank(F)
-    rank = np.empty(len(F), dtype=np.int64)
-    rank[finite] = _rank(F[finite])
-    rank[~finite] = _rank(F[~finite]) + int(rank[finite].max()) + 1
-    return rank
+    from cell.moo._jit import pareto_rank
+
+    return pareto_rank(np.ascontiguousarray(as_objectives(F)))
 
 
 def crowding_distance(F, groups=None) -> np.ndarray:
@@ -130,22 +119,6 @@ def crowding_distance(F, groups=None) -> np.ndarray:
 
 def _finite_or_zero(F: np.ndarray) -> np.ndarray:
     return F if _finite_rows(F) is None else np.where(np.isfinite(F), F, 0.0)
-
-
-def _copies_in_order(F: np.ndarray, order: np.ndarray) -> np.ndarray | None:
-    """(n,) bool, the rows identical to an earlier row, or None when there are none. `order` : the
-    rows by the first objective; identical rows lie within a run of equal first objectives there,
-    so no equal neighbours in `order` (the common case) means no copies."""
-    f = F[order, 0]
-    if not (f[1:] == f[:-1]).any():
-        return None
-    order = np.lexsort(F.T[::-1])
-    S = F[order]
-    same = np.zeros(len(F), dtype=bool)
-    same[1:] = (S[1:] == S[:-1]).all(axis=1)
-    copy = np.zeros(len(F), dtype=bool)
-    copy[order] = same
-    return copy if copy.any() else None
 
 
 def crowding_truncate(F, excess: int) -> np.ndarray:
@@ -170,48 +143,17 @@ def truncate_with_crowding(F: np.ndarray, excess: int) -> tuple[np.ndarray, np.n
 
 
 def _truncate(F: np.ndarray, excess: int):
-    """`truncate_with_crowding` of a checked F. The one-by-one removal is the compiled kernel
-    `cell.moo._jit.remove_one_by_one` (doubly linked objective orders, a removal recomputing its
-    neighbours' distances by the same sum in the same order as `crowding_distance`): in plain Python a
-    removal cost a few microseconds, compiled well under one."""
+    """`truncate_with_crowding` of a checked F: the compiled kernel `cell.moo._jit.truncate` (the
+    one-by-one removal on doubly linked objective orders, a removal recomputing its neighbours'
+    distances by the same sum in the same order as `crowding_distance`), which NSGA-II's survival
+    calls too."""
     n = len(F)
     if excess <= 0:
         return np.arange(n), None
     if excess > n:
         raise InputError(f"cannot remove {excess} of {n} rows")
-    alive = np.ones(n, dtype=bool)
-    finite = _finite_rows(F)
-    G = _finite_or_zero(F)
-    C = np.ascontiguousarray(G.T)
-    ix = np.argsort(C, axis=1, kind="stable")
-    first = [] if finite is None else [np.flatnonzero(~finite)]
-    copy = _copies_in_order(G, ix[0])
-    if copy is not None:
-        first.append(np.flatnonzero(copy))
-    for rows in first:
-        gone = rows[alive[rows]][:excess]
-        alive[gone] = False
-        excess -= gone.size
-    m = len(C)
-    if excess <= 0:
-        return np.flatnonzero(alive), None
-    if first:
-        ix = ix[alive[ix]].reshape(m, -1)
-    from cell.moo._jit import crowding, remove_one_by_one
+    from cell.moo._jit import truncate
 
-    gone, cd = remove_one_by_one(C, ix, excess)
-    alive[gone] = False
-    excess -= len(gone)
-    if excess <= 0:
-        kept = np.flatnonzero(alive)
-        return kept, cd[kept]
-    ix = ix[alive[ix]].reshape(m, -1)
-    while excess > 0:  # only ends (+inf) left: each removal moves an end, so recompute in full
-        cd = np.zeros(n)
-        rows = np.flatnonzero(alive)
-        cd[rows] = crowding(G[rows], np.zeros(len(rows), dtype=np.int64))
-        rows = ix[0]
-        alive[rows[np.argmin(cd[rows])]] = False
-        excess -= 1
-        ix = ix[alive[ix]].reshape(m, -1)
-    return np.flatnonzero(alive), None
+    alive, cd, exact = truncate(np.ascontiguousarray(F), excess)
+    kept = np.flatnonzero(alive)
+    return kept, (cd[kept] if exact else None)

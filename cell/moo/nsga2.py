@@ -37,13 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cell.errors import InputError
-from cell.moo.dominance import (
-    crowding_distance,
-    non_dominated,
-    non_dominated_rank,
-    truncate_with_crowding,
-    weakly_dominates,
-)
+from cell.moo.dominance import non_dominated, weakly_dominates
 from cell.moo.operators import polynomial_mutation, sbx
 
 
@@ -83,24 +77,12 @@ def _survive(Z, F, N, rng):
     """The N best rows of (Z, F), best first: whole fronts, the last one that fits only partly cut
     by `crowding_truncate` (one row at a time, crowding recomputed after each, which spreads the
     survivors more evenly than Deb's one-shot cut); sorted by (front, crowding distance descending, random).
-    Returns Z, F and the rows' crowding distances (within their fronts): the cut front's are the
-    truncation's own (the same numbers), so only the whole fronts are computed again."""
-    rank = non_dominated_rank(F)
-    last = np.partition(rank, N - 1)[N - 1]  # the front holding the N-th best row
-    whole = np.flatnonzero(rank < last)
-    cut = np.flatnonzero(rank == last)
-    kept, cd_cut = truncate_with_crowding(F[cut], len(whole) + len(cut) - N)
-    pool = np.concatenate([whole, cut[kept]])
-    g = rank[pool]
-    if cd_cut is None:
-        cd = crowding_distance(F[pool], g)
-    elif whole.size:
-        cd = np.concatenate([crowding_distance(F[whole], rank[whole]), cd_cut])
-    else:
-        cd = cd_cut
-    best = np.lexsort((rng.random(N), -cd, g))
-    keep = pool[best]
-    return Z[keep], F[keep], cd[best]
+    Returns Z, F and the rows' crowding distances (within their fronts). One kernel call
+    (`cell.moo._jit.survive`: ranking, cut, crowding and order); the random keys drawn here."""
+    from cell.moo._jit import survive
+
+    keep, cd = survive(np.ascontiguousarray(F), N, rng.random(N))
+    return Z[keep], F[keep], cd
 
 
 def _tournaments(F, cd, a, b):
