@@ -12,13 +12,12 @@ crowded points first (crowding distance, as SMPSO's archive); the grid still ser
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from cell.errors import InputError
-from cell.moo.dominance import crowding_truncate, unique_non_dominated
+from cell.moo.dominance import as_objectives
 
 
 @dataclass(frozen=True)
@@ -62,75 +61,35 @@ class GridArchive:
         self.truncation, self.pressure = truncation, float(pressure)
         self.X = None
         self.F = None
-        self._cells = None  # (k,) int hypercube index of each member, set by _grid
+        self._cells = None  # (k,) int hypercube index of each member (`_jit_archive.grid_cells`)
         self._cum = None  # (k,) cumulative roulette weights of the members
 
     def __len__(self) -> int:
         return 0 if self.F is None else len(self.F)
 
     def update(self, X: np.ndarray, F: np.ndarray) -> None:
-        """Add candidates, keep the non-dominated ones (one copy of identical F), truncate to capacity."""
-        if self.F is not None:
+        """Add candidates, keep the non-dominated ones (one copy of identical F), truncate to capacity.
+
+        Two compiled calls (`cell.moo._jit_archive`): the filter, then the truncation (its random
+        ties, for the grid's, drawn here in between: they depend on how many the filter kept), the
+        members' hypercubes and the leaders' roulette.
+        """
+        from cell.moo._jit_archive import settle, unique_front
+
+        n_old = len(self)
+        if n_old:
             X = np.concatenate([self.X, X])
             F = np.concatenate([self.F, F])
-        keep = unique_non_dominated(F)
-        X, F = X[keep], F[keep]
-        excess = len(F) - self.capacity
-        cells = None
-        if excess > 0:
-            if self.truncation == "grid":
-                cells = self._grid(F)
-                keep = self._truncate(cells, excess)
-                cells = cells[keep]  # the grid of the full set, until the next update
-            else:
-                keep = crowding_truncate(F, excess)
-            X, F = X[keep], F[keep]
-        self.X, self.F = X, F
-        self._cells = self._grid(F) if cells is None else cells
-        # the leaders' roulette, per member: a cell's weight 1/count^pressure shared by its members
-        cells = _dense(self._cells)
-        count = np.bincount(cells)[cells]
-        self._cum = np.cumsum(count ** -(self.pressure + 1.0))
-
-    def _grid(self, F: np.ndarray) -> np.ndarray:
-        """(k,) int hypercube index of each row of F on the grid spanning F (inflated)."""
-        if math.isfinite(F.sum()):
-            C = np.ascontiguousarray(F.T)  # per objective: reductions along rows cost a third
-            lo, hi, G = C.min(axis=1), C.max(axis=1), F
-        else:
-            finite = np.isfinite(F)
-            rows = finite.all(axis=1)
-            E = F[rows] if rows.any() else np.zeros((1, F.shape[1]))
-            lo, hi = E.min(axis=0), E.max(axis=0)
-            G = np.where(finite, F, hi)  # +inf rows (only when all are) go to the top cell
-        span = hi - lo
-        span[span <= 0] = 1.0
-        scale = self.n_div / (span * (1.0 + 2.0 * self.inflation))
-        idx = ((G - (lo - self.inflation * span)) * scale).astype(np.int64)
-        np.minimum(idx, self.n_div - 1, out=idx)  # >= 0 by construction
-        cells = idx[:, 0]
-        for j in range(1, idx.shape[1]):
-            cells = cells * self.n_div + idx[:, j]
-        return cells
-
-    def _truncate(self, cells: np.ndarray, excess: int) -> np.ndarray:
-        """Indices kept after removing `excess` members, from the most crowded cells first.
-
-        Removal is water-filling: a member's key is its cell's count minus its (random) place in
-        the cell, so removing the largest keys first always takes from a currently fullest cell;
-        ties are broken at random.
-        """
-        k = len(cells)
-        cells = _dense(cells)
-        tie = self.rng.random((2, k))
-        order = np.argsort(cells + tie[0])  # by cell, in random order within each (ids < 2^16)
-        c = cells[order]
-        count = np.bincount(c)
-        start = np.cumsum(count) - count  # first place of each cell in `order`
-        key = count[c] - (np.arange(k) - start[c]) + tie[1]  # count − place, random among equals
-        keep = np.ones(k, dtype=bool)
-        keep[order[np.argpartition(key, k - excess)[k - excess:]]] = False
-        return np.flatnonzero(keep)
+        keep, bad = unique_front(F, n_old)
+        if bad >= 0:
+            as_objectives(F)  # raises, naming the row and what it holds
+        F = F[keep]
+        k = len(F)
+        grid = self.truncation == "grid"
+        tie = self.rng.random((2, k)) if grid and k > self.capacity else _NO_TIES
+        kept, self._cells, self._cum = settle(F, self.capacity, grid, tie, self.n_div, self.inflation,
+                                              self.pressure)
+        self.X, self.F = X[keep[kept]], F[kept]
 
     def leaders(self, size: int) -> np.ndarray:
         """`size` archive indices drawn by roulette on hypercube density (sparser cells likelier):
@@ -140,6 +99,4 @@ class GridArchive:
         return np.minimum(pick, len(cum) - 1, out=pick)
 
 
-def _dense(cells: np.ndarray) -> np.ndarray:
-    """Hypercube indices as small non-negative ints (below 2^16), for `bincount`; order kept."""
-    return cells if cells.max() < 1 << 16 else np.unique(cells, return_inverse=True)[1].ravel()
+_NO_TIES = np.empty((2, 0))  # the crowding truncation draws none

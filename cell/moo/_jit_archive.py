@@ -1,0 +1,271 @@
+"""The grid archive's update as compiled kernels (numba): `GridArchive.update` in two calls.
+
+`unique_front` is the unique non-dominated filter of the archive's members and the new points
+(`cell.moo.dominance.unique_non_dominated`'s set, without moocore: the archive's members are
+already mutually non-dominated, so only new points are checked against them); `settle` truncates
+the filtered set to capacity (the crowding rule of `crowding_truncate`, through
+`cell.moo._jit.remove_one_by_one`, or the grid's water-filling with ties drawn by the caller) and
+computes the members' hypercubes and the leaders' cumulative roulette weights. Imported lazily, as
+`cell.moo._jit`; the arithmetic is the numpy code's, in its order (no fastmath): results are
+bit-identical to it.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from cell.moo._jit import crowding, remove_one_by_one
+
+
+@numba.njit(cache=True)
+def unique_front(F, n_old):  # pragma: no cover - compiled
+    """Indices (k,) ascending of the non-dominated rows of F (n, m) with one copy (the first) of
+    identical rows, and the first row holding NaN or -inf (-1 if none; the indices are then empty).
+
+    Rows 0..n_old−1 must be mutually non-dominated and distinct (an archive's members), which
+    spares comparing them with one another. As `cell.moo.dominance`: rows holding +inf take part
+    only when every row does. The rows are taken in lexicographic order (ties by index), where
+    no row is dominated by a later one: in two objectives a row is kept when its f2 is below every
+    earlier f2; otherwise when no earlier kept row weakly dominates it.
+    """
+    n, m = F.shape
+    finite = np.ones(n, dtype=np.bool_)
+    n_finite = 0
+    for i in range(n):
+        for j in range(m):
+            f = F[i, j]
+            if np.isnan(f) or f == -np.inf:
+                return np.empty(0, dtype=np.int64), i
+            if f == np.inf:
+                finite[i] = False
+        n_finite += finite[i]
+    if n == 0:
+        return np.empty(0, dtype=np.int64), -1
+    rows = np.flatnonzero(finite) if 0 < n_finite < n else np.arange(n)
+    order = rows[np.argsort(F[rows, 0], kind="mergesort")]
+    _lexicographic_runs(F, order)
+    kept = np.zeros(n, dtype=np.bool_)
+    if m == 1:
+        kept[order[0]] = True
+    elif m == 2:
+        low = np.inf
+        for p in range(order.size):
+            r = order[p]
+            if p == 0 or F[r, 1] < low:
+                kept[r] = True
+                low = F[r, 1]
+    else:
+        K = np.empty((order.size, m))  # the kept rows, new ones from the top, old from the bottom
+        n_new = 0
+        n_kept_old = 0
+        for p in range(order.size):
+            r = order[p]
+            bottom = order.size - n_kept_old
+            if r >= n_old and _weakly_dominated(F, r, K, bottom, order.size):
+                continue
+            if _weakly_dominated(F, r, K, 0, n_new):
+                continue
+            kept[r] = True
+            if r >= n_old:
+                K[n_new] = F[r]
+                n_new += 1
+            else:
+                n_kept_old += 1
+                K[order.size - n_kept_old] = F[r]
+    return np.flatnonzero(kept), -1
+
+
+@numba.njit(cache=True)
+def _lexicographic_runs(F, order):  # pragma: no cover - compiled
+    """`order`, sorted stably by f1, sorted within each run of equal f1 by f2, f3, ... (ties keep
+    their order), in place: insertion sort, runs being short."""
+    n, m = order.size, F.shape[1]
+    s = 0
+    while s < n:
+        e = s + 1
+        while e < n and F[order[e], 0] == F[order[s], 0]:
+            e += 1
+        for a in range(s + 1, e):
+            r = order[a]
+            b = a
+            while b > s and _after(F, order[b - 1], r, m):
+                order[b] = order[b - 1]
+                b -= 1
+            order[b] = r
+        s = e
+
+
+@numba.njit(cache=True, inline="always")
+def _after(F, q, r, m):  # pragma: no cover - compiled
+    """Row q after row r lexicographically from the second objective on (equal: False)."""
+    for j in range(1, m):
+        if F[q, j] != F[r, j]:
+            return F[q, j] > F[r, j]
+    return False
+
+
+@numba.njit(cache=True, inline="always")
+def _weakly_dominated(F, r, K, lo, hi):  # pragma: no cover - compiled
+    """Some row of K[lo:hi] <= F[r] in every objective but the first (the rows of K come before r
+    lexicographically, so their first objectives are no higher)."""
+    m = F.shape[1]
+    for q in range(lo, hi):
+        weak = True
+        for j in range(1, m):
+            if K[q, j] > F[r, j]:
+                weak = False
+                break
+        if weak:
+            return True
+    return False
+
+
+@numba.njit(cache=True)
+def settle(F, capacity, grid, tie, n_div, inflation, pressure):  # pragma: no cover - compiled
+    """Truncate F (k, m), a unique non-dominated set, to `capacity` rows: the indices (ascending)
+    kept, their hypercubes (as `GridArchive._grid`) and the leaders' cumulative roulette weights
+    (a member's weight 1/count^(pressure + 1), count its cell's members).
+
+    grid : the grid's truncation (`_grid_truncate`, `tie` (2, k) its random draws) or the
+    crowding one (`crowding_truncate`). In F either every row is finite or every row holds +inf;
+    the latter lose their first rows (as `crowding_truncate`, which removes +inf rows by index).
+    """
+    k = F.shape[0]
+    excess = k - capacity
+    if excess > 0 and not grid:
+        keep = _crowding_truncate(F, excess)
+        cells = grid_cells(F[keep], n_div, inflation)
+    else:
+        cells = grid_cells(F, n_div, inflation)
+        keep = _grid_truncate(cells, excess, tie) if excess > 0 else np.arange(k)
+        cells = cells[keep]  # the grid of the full set, until the next update
+    return keep, cells, _roulette(cells, pressure)
+
+
+@numba.njit(cache=True)
+def grid_cells(F, n_div, inflation):  # pragma: no cover - compiled
+    """(k,) int64 hypercube of each row of F (k, m) on the grid over its extent (adaptive), `n_div` intervals
+    per objective widened by `inflation` × the range each side (a zero range counts as 1); the
+    extent of the all-finite rows (0 if none), +inf entries in its top interval."""
+    k, m = F.shape
+    lo = np.zeros(m)
+    hi = np.zeros(m)
+    any_finite = False
+    for i in range(k):
+        ok = True
+        for j in range(m):
+            if F[i, j] == np.inf:
+                ok = False
+        if ok:
+            for j in range(m):
+                f = F[i, j]
+                if not any_finite or f < lo[j]:
+                    lo[j] = f
+                if not any_finite or f > hi[j]:
+                    hi[j] = f
+            any_finite = True
+    cells = np.zeros(k, dtype=np.int64)
+    for j in range(m):
+        span = hi[j] - lo[j]
+        if span <= 0:
+            span = 1.0
+        scale = n_div / (span * (1.0 + 2.0 * inflation))
+        base = lo[j] - inflation * span
+        for i in range(k):
+            f = F[i, j] if F[i, j] != np.inf else hi[j]
+            idx = min(np.int64((f - base) * scale), n_div - 1)
+            cells[i] = cells[i] * n_div + idx
+    return cells
+
+
+@numba.njit(cache=True)
+def _dense(cells):  # pragma: no cover - compiled
+    """Hypercubes renumbered 0, 1, ... in their order when one is ≥ 2^16."""
+    if cells.max() < 1 << 16:
+        return cells
+    order = np.argsort(cells, kind="mergesort")
+    out = np.empty_like(cells)
+    rank = -1
+    for p in range(cells.size):
+        if p == 0 or cells[order[p]] != cells[order[p - 1]]:
+            rank += 1
+        out[order[p]] = rank
+    return out
+
+
+@numba.njit(cache=True)
+def _grid_truncate(cells, excess, tie):  # pragma: no cover - compiled
+    """The grid's truncation: the indices kept (ascending) after removing `excess` members from
+    the most crowded cells first. Water-filling: a member's key is its cell's count minus its
+    place in the cell (the members in random order, tie[0]), so removing the largest keys first
+    always takes from a currently fullest cell; ties among equal keys at random (tie[1])."""
+    k = cells.size
+    c0 = _dense(cells)
+    order = np.argsort(c0 + tie[0])
+    c = c0[order]
+    count = np.bincount(c)
+    start = np.cumsum(count) - count
+    key = np.empty(k)
+    for p in range(k):
+        key[p] = (count[c[p]] - (p - start[c[p]])) + tie[1, p]
+    keep = np.ones(k, dtype=np.bool_)
+    top = np.argsort(key)
+    for p in range(k - excess, k):
+        keep[order[top[p]]] = False
+    return np.flatnonzero(keep)
+
+
+@numba.njit(cache=True)
+def _crowding_truncate(F, excess):  # pragma: no cover - compiled
+    """`crowding_truncate` of a unique non-dominated F (no copies; all rows finite or all +inf)."""
+    k, m = F.shape
+    alive = np.ones(k, dtype=np.bool_)
+    for i in range(k):
+        for j in range(m):
+            if F[i, j] == np.inf:  # every row holds +inf: they go by index
+                alive[:excess] = False
+                return np.flatnonzero(alive)
+    C = np.ascontiguousarray(F.T)
+    ix = np.empty((m, k), dtype=np.int64)
+    for j in range(m):
+        ix[j] = np.argsort(C[j], kind="mergesort")
+    gone, _ = remove_one_by_one(C, ix, excess)
+    alive[gone] = False
+    excess -= gone.size
+    while excess > 0:  # only ends (+inf) left: each removal moves an end, so recompute in full
+        rows = np.flatnonzero(alive)
+        cd = np.zeros(k)
+        cd[rows] = crowding(F[rows], np.zeros(rows.size, dtype=np.int64))
+        best = -1
+        for p in range(k):
+            r = ix[0, p]
+            if alive[r] and (best < 0 or cd[r] < cd[best]):
+                best = r
+        alive[best] = False
+        excess -= 1
+    return np.flatnonzero(alive)
+
+
+@numba.njit(cache=True)
+def _roulette(cells, pressure):  # pragma: no cover - compiled
+    """Cumulative roulette weights (k,): member i weighs count_i^−(pressure + 1), count_i the
+    members in its cell (the cell's 1/count^pressure shared by its members), summed in order."""
+    k = cells.size
+    order = np.argsort(cells, kind="mergesort")
+    count = np.empty(k)
+    s = 0
+    while s < k:
+        e = s + 1
+        while e < k and cells[order[e]] == cells[order[s]]:
+            e += 1
+        for p in range(s, e):
+            count[order[p]] = e - s
+        s = e
+    e = -(pressure + 1.0)
+    cum = np.empty(k)
+    total = 0.0
+    for i in range(k):
+        total += count[i] ** e
+        cum[i] = total
+    return cum

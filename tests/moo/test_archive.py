@@ -1,0 +1,122 @@
+"""The grid archive's compiled update (cell.moo._jit_archive) against independent computations:
+moocore's non-dominated filter, `crowding_truncate`, and the grid and roulette from their
+definitions."""
+
+import moocore
+import numpy as np
+import pytest
+
+from cell.errors import InputError
+from cell.moo.archive import GridArchive
+from cell.moo.dominance import crowding_truncate
+
+
+def _moocore_unique_front(F):
+    """The reference set: moocore's unique non-dominated rows, among the all-finite rows when
+    there are any (rows holding +inf are dominated by every finite one)."""
+    finite = np.isfinite(F).all(axis=1)
+    rows = np.flatnonzero(finite) if finite.any() else np.arange(len(F))
+    if F.shape[1] == 1:
+        return rows[[np.argmin(F[rows, 0])]]
+    return rows[moocore.is_nondominated(F[rows], keep_weakly=False)]
+
+
+def _random_set(rng, n, m):
+    """n rows in m objectives on a coarse lattice (ties in single objectives and whole copies)."""
+    F = rng.integers(0, 6, (n, m)).astype(float)
+    F[rng.random(n) < 0.2] = F[0]
+    if rng.random() < 0.3:
+        F[rng.random((n, m)) < 0.05] = np.inf
+    return F
+
+
+@pytest.mark.parametrize("m", [1, 2, 3, 4])
+def test_unique_front_is_moocores_unique_non_dominated_set(m):
+    from cell.moo._jit_archive import unique_front
+
+    rng = np.random.default_rng(m)
+    for _ in range(300):
+        old = _random_set(rng, int(rng.integers(1, 30)), m)
+        old = old[_moocore_unique_front(old)] if rng.random() < 0.9 else old[:0]
+        if rng.random() < 0.1:
+            old = np.full((1, m), np.inf)  # an archive of one +inf row
+        new = _random_set(rng, int(rng.integers(1, 40)), m)
+        if len(old):
+            new[rng.random(len(new)) < 0.2] = old[0]  # copies of a member come after it
+        F = np.concatenate([old, new])
+        keep, bad = unique_front(F, len(old))
+        assert bad == -1
+        np.testing.assert_array_equal(keep, _moocore_unique_front(F))
+
+
+def test_unique_front_of_continuous_fronts_matches_moocore():
+    from cell.moo._jit_archive import unique_front
+
+    rng = np.random.default_rng(7)
+    for m in (2, 3):
+        for _ in range(50):
+            old = rng.random((100, m))
+            old = old[_moocore_unique_front(old)]
+            F = np.concatenate([old, rng.random((100, m))])
+            np.testing.assert_array_equal(unique_front(F, len(old))[0], _moocore_unique_front(F))
+
+
+def test_unique_front_reports_the_first_row_holding_nan_or_minus_inf():
+    from cell.moo._jit_archive import unique_front
+
+    F = np.ones((5, 2))
+    F[3, 1] = -np.inf
+    F[4, 0] = np.nan
+    assert unique_front(F, 0)[1] == 3
+    a = GridArchive(10, 5, 0.1, np.random.default_rng(0))
+    with pytest.raises(InputError, match="NaN"):
+        a.update(np.zeros((5, 1)), F)
+    F[4, 0] = 1.0
+    with pytest.raises(InputError, match=r"-inf \(first in row 3\)"):
+        a.update(np.zeros((5, 1)), F)
+
+
+def _front(rng, n, m):
+    """n points on the simplex-like front sum(f) = 1 (mutually non-dominated, distinct)."""
+    F = rng.random((n, m))
+    return F / F.sum(axis=1, keepdims=True)
+
+
+@pytest.mark.parametrize("m", [2, 3])
+def test_crowding_settle_keeps_what_crowding_truncate_keeps(m):
+    from cell.moo._jit_archive import settle
+
+    rng = np.random.default_rng(10 + m)
+    for _ in range(50):
+        F = _front(rng, int(rng.integers(20, 120)), m)
+        capacity = int(rng.integers(1, len(F) + 5))
+        keep = settle(F, capacity, False, np.empty((2, 0)), 10, 0.1, 1.0)[0]
+        np.testing.assert_array_equal(keep, crowding_truncate(F, len(F) - capacity))
+
+
+def test_settle_drops_the_first_rows_of_an_all_inf_set():
+    from cell.moo._jit_archive import settle
+
+    F = np.array([[np.inf, 1.0], [1.0, np.inf], [np.inf, np.inf], [0.0, np.inf]])
+    np.testing.assert_array_equal(settle(F, 2, False, np.empty((2, 0)), 10, 0.1, 1.0)[0], [2, 3])
+    np.testing.assert_array_equal(crowding_truncate(F, 2), [2, 3])
+
+
+def test_grid_cells_and_roulette_follow_their_definitions():
+    from cell.moo._jit_archive import settle
+
+    rng = np.random.default_rng(3)
+    n_div, inflation, pressure = 7, 0.2, 1.5
+    for m in (2, 3):
+        F = _front(rng, 60, m)
+        F[:5] = F[5]  # five members share a cell with a sixth
+        keep, cells, cum = settle(F, 100, True, np.empty((2, 0)), n_div, inflation, pressure)
+        np.testing.assert_array_equal(keep, np.arange(60))
+        lo, hi = F.min(axis=0), F.max(axis=0)
+        width = (hi - lo) * (1 + 2 * inflation) / n_div
+        idx = np.minimum(np.floor((F - lo + inflation * (hi - lo)) / width), n_div - 1).astype(int)
+        assert (idx >= 0).all()
+        np.testing.assert_array_equal(cells, np.ravel_multi_index(idx.T, (n_div,) * m))
+        _, inverse, counts = np.unique(cells, return_inverse=True, return_counts=True)
+        count = counts[inverse]
+        np.testing.assert_allclose(np.diff(cum, prepend=0.0), count ** -(pressure + 1.0), rtol=1e-12)
