@@ -1,13 +1,12 @@
 """The grid archive's update as compiled kernels (numba): `GridArchive.update` in two calls.
 
 `unique_front` is the unique non-dominated filter of the archive's members and the new points
-(`cell.moo.dominance.unique_non_dominated`'s set, without moocore: the archive's members are
-already mutually non-dominated, so only new points are checked against them); `settle` truncates
-the filtered set to capacity (the crowding rule of `crowding_truncate`, through
-`cell.moo._jit.remove_one_by_one`, or the grid's water-filling with ties drawn by the caller) and
-computes the members' hypercubes and the leaders' cumulative roulette weights. Imported lazily, as
-`cell.moo._jit`; the arithmetic is the numpy code's, in its order (no fastmath): results are
-bit-identical to it.
+(`cell.moo.dominance.unique_non_dominated`'s set, without moocore: the members are already
+mutually non-dominated, so they are never compared with one another); `settle` truncates the
+filtered set to capacity (`crowding_truncate`'s rule, `cell.moo._jit.truncate`, or the grid's
+water-filling with ties drawn by the caller) and computes the members' hypercubes and the leaders'
+cumulative roulette weights. Imported lazily, as `cell.moo._jit`; the arithmetic is the numpy
+code's, in its order (no fastmath): results are bit-identical to it.
 """
 
 from __future__ import annotations
@@ -15,7 +14,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from cell.moo._jit import crowding, remove_one_by_one
+from cell.moo._jit import truncate
 
 
 @numba.njit(cache=True)
@@ -128,13 +127,12 @@ def settle(F, capacity, grid, tie, n_div, inflation, pressure):  # pragma: no co
     (a member's weight 1/count^(pressure + 1), count its cell's members).
 
     grid : the grid's truncation (`_grid_truncate`, `tie` (2, k) its random draws) or the
-    crowding one (`crowding_truncate`). In F either every row is finite or every row holds +inf;
-    the latter lose their first rows (as `crowding_truncate`, which removes +inf rows by index).
+    crowding one (`crowding_truncate`'s rule, `cell.moo._jit.truncate`).
     """
     k = F.shape[0]
     excess = k - capacity
     if excess > 0 and not grid:
-        keep = _crowding_truncate(F, excess)
+        keep = np.flatnonzero(truncate(F, excess)[0])
         cells = grid_cells(F[keep], n_div, inflation)
     else:
         cells = grid_cells(F, n_div, inflation)
@@ -214,37 +212,6 @@ def _grid_truncate(cells, excess, tie):  # pragma: no cover - compiled
     for p in range(k - excess, k):
         keep[order[top[p]]] = False
     return np.flatnonzero(keep)
-
-
-@numba.njit(cache=True)
-def _crowding_truncate(F, excess):  # pragma: no cover - compiled
-    """`crowding_truncate` of a unique non-dominated F (no copies; all rows finite or all +inf)."""
-    k, m = F.shape
-    alive = np.ones(k, dtype=np.bool_)
-    for i in range(k):
-        for j in range(m):
-            if F[i, j] == np.inf:  # every row holds +inf: they go by index
-                alive[:excess] = False
-                return np.flatnonzero(alive)
-    C = np.ascontiguousarray(F.T)
-    ix = np.empty((m, k), dtype=np.int64)
-    for j in range(m):
-        ix[j] = np.argsort(C[j], kind="mergesort")
-    gone, _ = remove_one_by_one(C, ix, excess)
-    alive[gone] = False
-    excess -= gone.size
-    while excess > 0:  # only ends (+inf) left: each removal moves an end, so recompute in full
-        rows = np.flatnonzero(alive)
-        cd = np.zeros(k)
-        cd[rows] = crowding(F[rows], np.zeros(rows.size, dtype=np.int64))
-        best = -1
-        for p in range(k):
-            r = ix[0, p]
-            if alive[r] and (best < 0 or cd[r] < cd[best]):
-                best = r
-        alive[best] = False
-        excess -= 1
-    return np.flatnonzero(alive)
 
 
 @numba.njit(cache=True)
