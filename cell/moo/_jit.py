@@ -87,17 +87,73 @@ def remove_one_by_one(C, ix, excess):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def sbx_children(C, flat, R, u, eta, swap_below):  # pragma: no cover - compiled
-    """SBX's children in place (see `cell.moo.operators.sbx`): C (2n, n_var) the parents A over B
-    (A[i] in row i, B[i] in row n + i); flat (k,) the crossed entries (flat indices into A); R (n,
-    n_var) float32 the draws that chose them (an entry swaps its children when R < swap_below,
-    float32); u (k,) the spread draws; eta the distribution index."""
-    half = C.size // 2
+def offspring(Z, F, cd, n, reps, pool_size, pm, eta_c, prob, prob_var, eta_m, rng):  # pragma: no cover - compiled
+    """n children of NSGA-II's population (see `cell.moo.nsga2._offspring`): Z (N, n_var) in the
+    unit cube, sorted best first, F (N, m) its objectives, cd (N,) its crowding; `pool_size`
+    tournament winners, contestants from `reps` random permutations (argsorts of uniform keys);
+    pairs from permutations of the pool; SBX (`sbx`) and polynomial mutation (`polynomial_mutation`).
+    Every draw from `rng` in numpy's order and stream. Returns (n, n_var)."""
+    N = Z.shape[0]
+    m = F.shape[1]
+    R = rng.random((reps, N))
+    ab = np.empty(reps * N, dtype=np.int64)
+    for r in range(reps):
+        ab[r * N: (r + 1) * N] = np.argsort(R[r])
+    pool = np.empty(pool_size, dtype=np.int64)
+    for i in range(pool_size):  # the one that dominates, else the larger crowding, else the lower index
+        a = ab[i]
+        b = ab[pool_size + i]
+        a_le = True
+        b_le = True
+        for j in range(m):
+            a_le &= F[a, j] <= F[b, j]
+            b_le &= F[b, j] <= F[a, j]
+        if (a_le and not b_le) or (not b_le and cd[a] > cd[b]):
+            pool[i] = a
+        elif (b_le and not a_le) or (not a_le and cd[b] > cd[a]):
+            pool[i] = b
+        else:
+            pool[i] = min(a, b)
+    n_pairs = (n + 1) // 2
+    laps = (2 * n_pairs + pool_size - 1) // pool_size
+    P = rng.random((laps, pool_size))
+    parents = np.empty(laps * pool_size, dtype=np.int64)
+    for r in range(laps):
+        parents[r * pool_size: (r + 1) * pool_size] = pool[np.argsort(P[r])]
+    Y = sbx(Z[parents[0: 2 * n_pairs: 2]], Z[parents[1: 2 * n_pairs: 2]], eta_c, prob, prob_var, rng)
+    polynomial_mutation(Y, eta_m, pm, rng)
+    return Y[:n]
+
+
+@numba.njit(cache=True)
+def sbx(A, B, eta, prob, prob_var, rng):  # pragma: no cover - compiled
+    """`cell.moo.operators.sbx`: the children (2n, n_var) of the pairs (A[i], B[i]), A, B (n, n_var)
+    in the unit cube, the draws from `rng` as numpy's: R (n, n_var) float32 (an entry is crossed
+    when R < prob_var in float32, as numpy compares), a (n, 1) pair draw (< prob), then one spread
+    draw per crossed entry; an entry swaps its children when R < prob_var / 2 (float32)."""
+    n, d = A.shape
+    R = rng.random((n, d), dtype=np.float32)
+    pair = rng.random((n, 1))
+    pv = np.float32(prob_var)
+    flat = np.empty(n * d, dtype=np.int64)
+    k = 0
+    for i in range(n):
+        if pair[i, 0] < prob:
+            for j in range(d):
+                if R[i, j] < pv:
+                    flat[k] = i * d + j
+                    k += 1
+    C = np.concatenate((A, B))
+    if k == 0:
+        return C
+    u = rng.random(k)
+    swap_below = np.float32(0.5 * prob_var)
     Cf = C.reshape(-1)
+    Rf = R.reshape(-1)
+    half = n * d
     e = eta + 1.0
     ie = 1.0 / e
-    Rf = R.reshape(-1)
-    for i in range(flat.size):
+    for i in range(k):
         f = flat[i]
         a = Cf[f]
         b = Cf[half + f]
@@ -108,7 +164,7 @@ def sbx_children(C, flat, R, u, eta, swap_below):  # pragma: no cover - compiled
         r0 = safe / (y1 * 2.0 + safe)
         r1 = safe / ((1.0 - y2) * 2.0 + safe)
         mid = 0.5 * (y1 + y2)
-        c0 = -(_spread(r0, e, ie, u[i]) * (0.5 * diff) - mid)  # as sbx: -0.0 stays -0.0
+        c0 = -(_spread(r0, e, ie, u[i]) * (0.5 * diff) - mid)  # -0.0 stays -0.0
         c1 = _spread(r1, e, ie, u[i]) * (0.5 * diff) + mid
         c0 = min(max(c0, 0.0), 1.0)
         c1 = min(max(c1, 0.0), 1.0)
@@ -116,6 +172,7 @@ def sbx_children(C, flat, R, u, eta, swap_below):  # pragma: no cover - compiled
             c0, c1 = c1, c0
         Cf[f] = c0
         Cf[half + f] = c1
+    return C
 
 
 @numba.njit(cache=True, inline="always")
@@ -126,10 +183,24 @@ def _spread(r, e, ie, u):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def polynomial_steps(Y, flat, u, eta):  # pragma: no cover - compiled
-    """Polynomial mutation in place (see `cell.moo.operators.polynomial_mutation`): Y (n, n_var),
-    flat (k,) the entries mutated (a repeated entry: the last draw wins, each from the value before
-    mutation), u (k,) their draws, eta the distribution index."""
+def polynomial_mutation(Y, eta, prob_var, rng):  # pragma: no cover - compiled
+    """`cell.moo.operators.polynomial_mutation` in place on Y (n, n_var) in the unit cube, the draws
+    from `rng` as numpy's: a Binomial(Y.size, prob_var) count k, then (2, k) uniforms, the first row
+    the entries (a repeated entry: the last draw wins, each from the value before mutation), the
+    second their draws; prob_var >= 1: every entry, one draw each."""
+    size = Y.size
+    if prob_var < 1.0:
+        k = rng.binomial(size, prob_var)
+        if k == 0:
+            return
+        R = rng.random((2, k))
+        flat = np.empty(k, dtype=np.int64)
+        for i in range(k):
+            flat[i] = min(int(R[0, i] * size), size - 1)
+        u = R[1]
+    else:
+        flat = np.arange(size)
+        u = rng.random(size)
     Yf = Y.reshape(-1)
     x = np.empty(flat.size)
     for i in range(flat.size):

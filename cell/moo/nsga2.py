@@ -19,7 +19,7 @@ each (`crowding_truncate`). Measured now (ZDT2, seeds 0–29): median IGD 0.030,
 30 seeds partly collapsed (44 points, IGD 0.30; with the cut in rounds of a quarter of the
 excess: median 0.029, mean 0.051, 2 of 30); pymoo's NSGA-II, same seeds: median 0.026, mean
 0.033, 1 of 30 at 0.18.
-`_survive`, `_tournaments`, `_offspring`.
+`_survive`, `_offspring`.
 
 The variables are handled scaled to the unit cube, z = (x − xl) / (xu − xl) (the operators are
 affine-equivariant per variable, see `cell.moo.operators`), and the population is kept sorted by
@@ -37,8 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cell.errors import InputError
-from cell.moo.dominance import non_dominated, weakly_dominates
-from cell.moo.operators import polynomial_mutation, sbx
+from cell.moo.dominance import non_dominated
 
 
 @dataclass(frozen=True)
@@ -85,36 +84,24 @@ def _survive(Z, F, N, rng):
     return Z[keep], F[keep], cd
 
 
-def _tournaments(F, cd, a, b):
-    """Winners of binary tournaments a[i] vs b[i] (indices into the sorted population), as pymoo's
-    NSGA-II: the one that dominates the other, else the larger crowding distance, else the better
-    ranked (the lower index). Comparing by dominance rather than by front lets the ends of later
-    fronts (+inf crowding) breed, which keeps the population spread where front 0 is short."""
-    Fa, Fb = F[a], F[b]
-    a_le, b_le = weakly_dominates(Fa, Fb), weakly_dominates(Fb, Fa)
-    a_wins = (a_le & ~b_le) | (~b_le & (cd[a] > cd[b]))
-    b_wins = (b_le & ~a_le) | (~a_le & (cd[b] > cd[a]))
-    return np.where(a_wins, a, np.where(b_wins, b, np.minimum(a, b)))
-
-
 def _offspring(Z, F, cd, n, reps, pool_size, pm, options, rng):
     """n children (unit cube) of the population Z (sorted best first, objectives F, crowding cd).
 
-    The mating pool is `pool_size` winners of binary tournaments (`_tournaments`); contestants
-    come from `reps` >= 2·pool_size / len(Z) random permutations of the population, so every
-    member takes part in the same number of tournaments (give or take one).
+    The mating pool is `pool_size` winners of binary tournaments, as pymoo's NSGA-II: the one that
+    dominates the other, else the larger crowding distance, else the better ranked (the lower
+    index). Comparing by dominance rather than by front lets the ends of later fronts (+inf
+    crowding) breed, which keeps the population spread where front 0 is short. Contestants come
+    from `reps` >= 2·pool_size / len(Z) random permutations of the population, so every member takes
+    part in the same number of tournaments (give or take one).
     The pool's members are paired in the order of random permutations of the pool, so each
     parents as many children as the others (give or take one pair), as pymoo pairs its tournament
-    winners; the pairs are crossed (SBX) and the children mutated (polynomial).
+    winners; the pairs are crossed (SBX) and the children mutated (polynomial). One kernel call
+    (`cell.moo._jit.offspring`), drawing from `rng` as `sbx` and `polynomial_mutation` do.
     """
-    ab = rng.random((reps, len(Z))).argsort(axis=1).ravel()
-    pool = _tournaments(F, cd, ab[:pool_size], ab[pool_size: 2 * pool_size])
-    n_pairs = (n + 1) // 2
-    laps = -(-2 * n_pairs // pool_size)
-    parents = pool[rng.random((laps, pool_size)).argsort(axis=1).ravel()[: 2 * n_pairs]]
-    Y = sbx(Z[parents[0::2]], Z[parents[1::2]], options.eta_c, options.crossover, options.crossover_var, rng)
-    polynomial_mutation(Y, options.eta_m, pm, rng)
-    return Y[:n]
+    from cell.moo._jit import offspring
+
+    return offspring(Z, F, cd, n, reps, pool_size, float(pm), float(options.eta_c), float(options.crossover),
+                     float(options.crossover_var), float(options.eta_m), rng)
 
 
 def _unique_offspring(Z, N, make, extra, weights):

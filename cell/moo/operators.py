@@ -1,7 +1,9 @@
 """Variation operators: SBX crossover and polynomial mutation (unit cube), Coello's uniform mutation.
 
 Both are Deb's bounded forms (Deb & Agrawal 1995; Deb & Goyal 1996), as in the NSGA-II codes of
-Deb's laboratory and pymoo, vectorised over all pairs / individuals at once. They work on
+Deb's laboratory and pymoo, over all pairs / individuals at once (compiled kernels in
+`cell.moo._jit`, which draw from the generator as numpy would; NSGA-II calls them inside its one
+offspring kernel). They work on
 variables scaled to [0, 1] (z = (x − xl) / (xu − xl)): both are affine-equivariant per variable,
 so this is the bounded form for any box, and no bound has to be gathered per entry.
 """
@@ -21,20 +23,10 @@ def sbx(A: np.ndarray, B: np.ndarray, eta: float, prob: float, prob_var: float,
     is bounded so the children stay in [0, 1] (equal parents give equal children); the two children
     swap each crossed variable with probability 1/2.
     """
-    n, d = A.shape
-    R = rng.random((n, d), dtype=np.float32)
-    do = R < prob_var
-    do &= rng.random((n, 1)) < prob
-    flat = np.flatnonzero(do)
-    C = np.concatenate([A, B])
-    k = flat.size
-    if k == 0:
-        return C
-    from cell.moo._jit import sbx_children
+    from cell.moo._jit import sbx as kernel
 
-    # R is uniform on [0, prob_var) where `do` holds: below half of it, the children swap
-    sbx_children(C, flat, R, rng.random(k), float(eta), np.float32(0.5 * prob_var))
-    return C
+    return kernel(np.ascontiguousarray(A, dtype=float), np.ascontiguousarray(B, dtype=float), float(eta),
+                  float(prob), float(prob_var), rng)
 
 
 def polynomial_mutation(Y: np.ndarray, eta: float, prob_var: float, rng: np.random.Generator) -> None:
@@ -44,21 +36,9 @@ def polynomial_mutation(Y: np.ndarray, eta: float, prob_var: float, rng: np.rand
     mutated entries are drawn as a Binomial(n·n_var, prob_var) number of uniform positions (a
     position drawn twice is mutated once), which costs O(mutations) rather than O(n·n_var).
     """
-    size = Y.size
-    if prob_var < 1.0:
-        k = rng.binomial(size, prob_var)
-        if k == 0:
-            return
-        R = rng.random((2, k))
-        flat = (R[0] * size).astype(np.intp)
-        np.minimum(flat, size - 1, out=flat)
-        u = R[1]
-    else:
-        flat = np.arange(size)
-        u = rng.random(size)
-    from cell.moo._jit import polynomial_steps
+    from cell.moo._jit import polynomial_mutation as kernel
 
-    polynomial_steps(Y, flat, u, float(eta))
+    kernel(Y, float(eta), float(prob_var), rng)
 
 
 def coello_mutation(X: np.ndarray, rate: float, xl: np.ndarray, xu: np.ndarray, rng: np.random.Generator) -> None:
