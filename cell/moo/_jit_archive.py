@@ -236,3 +236,47 @@ def _roulette(cells, pressure):  # pragma: no cover - compiled
         total += count[i] ** e
         cum[i] = total
     return cum
+
+
+@numba.njit(cache=True)
+def roulette_picks(cum, u):  # pragma: no cover - compiled
+    """(size,) int64 members drawn by the roulette: for each draw u (size,) in [0, 1), the first
+    member whose cumulative weight cum (k,) exceeds u · cum[-1] (k − 1 if none: rounding)."""
+    k = cum.size
+    total = cum[k - 1]
+    out = np.empty(u.size, dtype=np.int64)
+    for i in range(u.size):
+        x = u[i] * total
+        lo, hi = 0, k  # the first cum > x lies in [lo, hi]
+        while lo < hi:
+            mid = (lo + hi) >> 1
+            if cum[mid] > x:
+                hi = mid
+            else:
+                lo = mid + 1
+        out[i] = min(lo, k - 1)
+    return out
+
+
+@numba.njit(cache=True)
+def first_distinct(c):  # pragma: no cover - compiled
+    """(3, n) from picks c (draws, n) of n wolves: α = c[0], β the first later pick other than α, δ
+    the first other than both (a wolf short of them takes c[1])."""
+    draws, n = c.shape
+    out = np.empty((3, n), dtype=np.int64)
+    for w in range(n):
+        a = c[0, w]
+        b = c[1, w]
+        for i in range(1, draws):
+            if c[i, w] != a:
+                b = c[i, w]
+                break
+        d = c[1, w]
+        for i in range(1, draws):
+            if c[i, w] != a and c[i, w] != b:
+                d = c[i, w]
+                break
+        out[0, w] = a
+        out[1, w] = b
+        out[2, w] = d
+    return out

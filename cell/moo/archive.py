@@ -94,9 +94,9 @@ class GridArchive:
     def leaders(self, size: int) -> np.ndarray:
         """`size` archive indices drawn by roulette on hypercube density (sparser cells likelier):
         a cell with probability ∝ 1/count^pressure, then a member of it uniformly."""
-        cum = self._cum
-        pick = np.searchsorted(cum, self.rng.random(size) * cum[-1], side="right")
-        return np.minimum(pick, len(cum) - 1, out=pick)
+        from cell.moo._jit_archive import roulette_picks
+
+        return roulette_picks(self._cum, self.rng.random(size))
 
 
 _NO_TIES = np.empty((2, 0))  # the crowding truncation draws none

@@ -90,13 +90,7 @@ def _three_leaders(archive: GridArchive, n: int, draws: int = 6) -> np.ndarray:
     `draws` roulette picks; α is the first, β the first other than α, δ the first other than both
     (should the picks hold fewer than three members, the last ones repeat).
     """
+    from cell.moo._jit_archive import first_distinct
+
     c = archive.leaders(draws * n).reshape(draws, n)
-    if len(archive) < 3:
-        return c[:3]
-    wolf = np.arange(n)
-    alpha = c[0]
-    other = c[1:] != alpha
-    beta = c[other.argmax(axis=0) + 1, wolf]
-    other &= c[1:] != beta
-    delta = c[other.argmax(axis=0) + 1, wolf]
-    return np.stack([alpha, beta, delta])
+    return c[:3] if len(archive) < 3 else first_distinct(c)

@@ -120,3 +120,27 @@ def test_grid_cells_and_roulette_follow_their_definitions():
         _, inverse, counts = np.unique(cells, return_inverse=True, return_counts=True)
         count = counts[inverse]
         np.testing.assert_allclose(np.diff(cum, prepend=0.0), count ** -(pressure + 1.0), rtol=1e-12)
+
+
+def test_roulette_picks_are_numpys_searchsorted():
+    from cell.moo._jit_archive import roulette_picks
+
+    rng = np.random.default_rng(8)
+    for k in (1, 2, 7, 100):
+        cum = np.cumsum(rng.integers(1, 4, k) ** -2.0)
+        u = np.concatenate([rng.random(500), [0.0, 1.0 - 2**-53]])
+        expected = np.minimum(np.searchsorted(cum, u * cum[-1], side="right"), k - 1)
+        np.testing.assert_array_equal(roulette_picks(cum, u), expected)
+
+
+def test_first_distinct_takes_each_wolfs_first_picks_other_than_the_earlier_leaders():
+    from cell.moo._jit_archive import first_distinct
+
+    c = np.random.default_rng(9).integers(0, 4, (6, 300))
+    lead = first_distinct(c)
+    for w in range(c.shape[1]):
+        picks = list(c[:, w])
+        beta = next((p for p in picks[1:] if p != picks[0]), picks[1])
+        delta = next((p for p in picks[1:] if p not in (picks[0], beta)), picks[1])
+        assert list(lead[:, w]) == [picks[0], beta, delta]
+    assert (lead[0] != lead[1]).mean() > 0.9  # the rule does spread the leaders here
