@@ -22,11 +22,12 @@ def unique_front(F, n_old):  # pragma: no cover - compiled
     """Indices (k,) ascending of the non-dominated rows of F (n, m) with one copy (the first) of
     identical rows, and the first row holding NaN or -inf (-1 if none; the indices are then empty).
 
-    Rows 0..n_old−1 must be mutually non-dominated and distinct (an archive's members), which
-    spares comparing them with one another. As `cell.moo.dominance`: rows holding +inf take part
-    only when every row does. The rows are taken in lexicographic order (ties by index), where
-    no row is dominated by a later one: in two objectives a row is kept when its f2 is below every
-    earlier f2; otherwise when no earlier kept row weakly dominates it.
+    As `cell.moo.dominance`: rows holding +inf take part only when every row does. The rows are
+    taken in lexicographic order (ties by index), where no row is dominated by a later one, and
+    kept when no earlier one weakly dominates them: in two objectives when f2 is below every
+    earlier f2, in three by a staircase of the kept rows' (f2, f3), in more by comparing with the
+    kept rows, except that rows 0..n_old−1, which must be mutually non-dominated and distinct (an
+    archive's members), are not compared with one another.
     """
     n, m = F.shape
     finite = np.ones(n, dtype=np.bool_)
@@ -54,6 +55,8 @@ def unique_front(F, n_old):  # pragma: no cover - compiled
             if p == 0 or F[r, 1] < low:
                 kept[r] = True
                 low = F[r, 1]
+    elif m == 3:
+        _staircase_filter(F, order, kept)
     else:
         K = np.empty((order.size, m))  # the kept rows, new ones from the top, old from the bottom
         n_new = 0
@@ -73,6 +76,47 @@ def unique_front(F, n_old):  # pragma: no cover - compiled
                 n_kept_old += 1
                 K[order.size - n_kept_old] = F[r]
     return np.flatnonzero(kept), -1
+
+
+@numba.njit(cache=True)
+def _staircase_filter(F, order, kept):  # pragma: no cover - compiled
+    """Three objectives: mark in `kept` the rows of `order` (lexicographic) that no earlier row
+    weakly dominates. The kept rows' (f2, f3) are held as a staircase, f2 rising and f3 falling
+    (points another one weakly dominates in (f2, f3) dropped): a row is weakly dominated when the
+    step with the largest f2 <= its f2 has f3 <= its f3 (Kung, Luccio & Preparata 1975)."""
+    s2 = np.empty(order.size)
+    s3 = np.empty(order.size)
+    size = 0
+    for p in range(order.size):
+        r = order[p]
+        a = F[r, 1]
+        b = F[r, 2]
+        lo, hi = 0, size  # lo: the first step with f2 > a
+        while lo < hi:
+            mid = (lo + hi) >> 1
+            if s2[mid] > a:
+                hi = mid
+            else:
+                lo = mid + 1
+        if lo > 0 and s3[lo - 1] <= b:
+            continue
+        kept[r] = True
+        start = lo - 1 if lo > 0 and s2[lo - 1] == a else lo  # steps r dominates: start..end−1
+        end = lo
+        while end < size and s3[end] >= b:
+            end += 1
+        if end == start:  # a new step: those after it move up one
+            for q in range(size, start, -1):
+                s2[q] = s2[q - 1]
+                s3[q] = s3[q - 1]
+            size += 1
+        elif end > start + 1:  # steps gone: those after them move down
+            for q in range(end, size):
+                s2[q - (end - start) + 1] = s2[q]
+                s3[q - (end - start) + 1] = s3[q]
+            size -= end - start - 1
+        s2[start] = a
+        s3[start] = b
 
 
 @numba.njit(cache=True)
