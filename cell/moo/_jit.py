@@ -87,12 +87,78 @@ def remove_one_by_one(C, ix, excess):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def offspring(Z, F, cd, n, reps, pool_size, pm, eta_c, prob, prob_var, eta_m, rng):  # pragma: no cover - compiled
-    """n children of NSGA-II's population (see `cell.moo.nsga2._offspring`): Z (N, n_var) in the
-    unit cube, sorted best first, F (N, m) its objectives, cd (N,) its crowding; `pool_size`
-    tournament winners, contestants from `reps` random permutations (argsorts of uniform keys);
-    pairs from permutations of the pool; SBX (`sbx`) and polynomial mutation (`polynomial_mutation`).
-    Every draw from `rng` in numpy's order and stream. Returns (n, n_var)."""
+def offspring(Z, F, cd, N, extra, unique, reps, pool_size, pm, eta_c, prob, prob_var, eta_m, dead, weights,
+              rng):  # pragma: no cover - compiled
+    """NSGA-II's N children (see `cell.moo.nsga2._offspring`) of the population Z (n, n_var) in the
+    unit cube, sorted best first, F (n, m) its objectives, cd (n,) its crowding; the variables
+    `dead` (int array) held at 0. With `unique` (pymoo's duplicate elimination), N + extra are made
+    at once and the first N that repeat neither a parent nor an earlier child kept (`duplicates`,
+    keys Z @ weights); a short batch is topped up (at most 10 more batches, then duplicates are let
+    through). Returns the children (N, n_var) and the fraction of duplicates in the first batch."""
+    if not unique:
+        return _make(Z, F, cd, N, reps, pool_size, pm, eta_c, prob, prob_var, eta_m, dead, rng), 0.0
+    Y = _make(Z, F, cd, N + extra, reps, pool_size, pm, eta_c, prob, prob_var, eta_m, dead, rng)
+    dup = duplicates(Z, Y, weights)
+    n_dup = 0
+    for i in range(dup.size):
+        n_dup += dup[i]
+    if n_dup == 0:
+        return Y[:N].copy(), 0.0
+    good = Y[~dup]
+    tries = 0
+    while good.shape[0] < N and tries < 10:
+        more = np.concatenate((good, _make(Z, F, cd, 2 * (N - good.shape[0]) + 2, reps, pool_size, pm, eta_c,
+                                           prob, prob_var, eta_m, dead, rng)))
+        good = more[~duplicates(Z, more, weights)]
+        tries += 1
+    if good.shape[0] < N:
+        good = np.concatenate((good, Y[dup][: N - good.shape[0]]))
+    return good[:N].copy(), n_dup / dup.size
+
+
+@numba.njit(cache=True)
+def duplicates(X, Y, weights):  # pragma: no cover - compiled
+    """(len(Y),) bool, the rows of Y equal to a row of X or to an earlier row of Y: the rows sorted
+    (stable: parents first) by their projection on `weights` (n_var,), equal rows having equal keys
+    and so sitting next to each other (a run of equal keys with different rows in between could
+    hide a copy: harmless); only neighbours with equal keys are compared in full."""
+    nx = X.shape[0]
+    Z = np.concatenate((X, Y))
+    n, d = Z.shape
+    key = np.dot(Z, weights)  # BLAS, as numpy's Z @ weights
+    order = np.argsort(key, kind="mergesort")
+    dup = np.zeros(n, dtype=np.bool_)
+    for p in range(n - 1):
+        a = order[p]
+        b = order[p + 1]
+        if key[a] == key[b]:
+            same = True
+            for j in range(d):
+                if Z[a, j] != Z[b, j]:
+                    same = False
+                    break
+            if same:
+                dup[b] = True
+    return dup[nx:]
+
+
+@numba.njit(cache=True)
+def decode(Z, xl, span, xu):  # pragma: no cover - compiled
+    """X = xl + Z·span (n, n_var), Z in the unit cube, no entry past xu (xl + 1·span may round past it)."""
+    X = np.empty_like(Z)
+    n, d = Z.shape
+    for i in range(n):
+        for j in range(d):
+            X[i, j] = min(Z[i, j] * span[j] + xl[j], xu[j])
+    return X
+
+
+@numba.njit(cache=True)
+def _make(Z, F, cd, n, reps, pool_size, pm, eta_c, prob, prob_var, eta_m, dead, rng):  # pragma: no cover - compiled
+    """n children: `pool_size` tournament winners (the one that dominates, else the larger crowding,
+    else the lower index), contestants from `reps` random permutations (argsorts of uniform keys);
+    pairs from permutations of the pool; SBX (`sbx`) and polynomial mutation (`polynomial_mutation`);
+    the `dead` variables set to 0. Every draw from `rng` in numpy's order and stream."""
     N = Z.shape[0]
     m = F.shape[1]
     R = rng.random((reps, N))
@@ -122,6 +188,8 @@ def offspring(Z, F, cd, n, reps, pool_size, pm, eta_c, prob, prob_var, eta_m, rn
         parents[r * pool_size: (r + 1) * pool_size] = pool[np.argsort(P[r])]
     Y = sbx(Z[parents[0: 2 * n_pairs: 2]], Z[parents[1: 2 * n_pairs: 2]], eta_c, prob, prob_var, rng)
     polynomial_mutation(Y, eta_m, pm, rng)
+    for j in dead:
+        Y[:, j] = 0.0
     return Y[:n]
 
 

@@ -84,8 +84,9 @@ def _survive(Z, F, N, rng):
     return Z[keep], F[keep], cd
 
 
-def _offspring(Z, F, cd, n, reps, pool_size, pm, options, rng):
-    """n children (unit cube) of the population Z (sorted best first, objectives F, crowding cd).
+def _offspring(Z, F, cd, N, extra, reps, pool_size, pm, dead, weights, options, rng):
+    """N children (unit cube) of the population Z (sorted best first, objectives F, crowding cd),
+    and the fraction of duplicates in the first batch (0.0 without duplicate elimination).
 
     The mating pool is `pool_size` winners of binary tournaments, as pymoo's NSGA-II: the one that
     dominates the other, else the larger crowding distance, else the better ranked (the lower
@@ -95,54 +96,19 @@ def _offspring(Z, F, cd, n, reps, pool_size, pm, options, rng):
     part in the same number of tournaments (give or take one).
     The pool's members are paired in the order of random permutations of the pool, so each
     parents as many children as the others (give or take one pair), as pymoo pairs its tournament
-    winners; the pairs are crossed (SBX) and the children mutated (polynomial). One kernel call
-    (`cell.moo._jit.offspring`), drawing from `rng` as `sbx` and `polynomial_mutation` do.
+    winners; the pairs are crossed (SBX) and the children mutated (polynomial); the `dead`
+    variables are set to 0. With `eliminate_duplicates` (pymoo's duplicate elimination), N + extra
+    children are made at once and the first N that repeat neither a parent nor an earlier child kept,
+    so one batch usually does; a short batch is topped up (at most 10 more batches, then
+    duplicates are let through). Copies are found among rows of equal projection on `weights`.
+    One kernel call (`cell.moo._jit.offspring`), drawing from `rng` as `sbx` and
+    `polynomial_mutation` do.
     """
     from cell.moo._jit import offspring
 
-    return offspring(Z, F, cd, n, reps, pool_size, float(pm), float(options.eta_c), float(options.crossover),
-                     float(options.crossover_var), float(options.eta_m), rng)
-
-
-def _unique_offspring(Z, N, make, extra, weights):
-    """N children none of which repeats a parent or another child (pymoo's duplicate elimination).
-
-    make(n) makes n children. `extra` more are made at once and the first N distinct ones kept, so
-    one batch usually does; a short batch is topped up (at most 10 more batches, then duplicates
-    are let through). Returns the children and the fraction of duplicates in the first batch.
-    """
-    Y = make(N + extra)
-    dup = _duplicates(Z, Y, weights)
-    if not dup.any():
-        return Y[:N], 0.0
-    good = Y[~dup]
-    tries = 0
-    while len(good) < N and tries < 10:
-        more = np.concatenate([good, make(2 * (N - len(good)) + 2)])
-        good = more[~_duplicates(Z, more, weights)]
-        tries += 1
-    if len(good) < N:
-        good = np.concatenate([good, Y[dup][: N - len(good)]])
-    return good[:N], np.count_nonzero(dup) / len(dup)
-
-
-def _duplicates(X: np.ndarray, Y: np.ndarray, weights: np.ndarray) -> np.ndarray:
-    """Rows of Y equal to a row of X or to an earlier row of Y.
-
-    Rows are sorted by their projection on `weights` ((n_var,), from `_weights`); equal rows have
-    equal keys and so sit next to each other (a run of equal keys with different rows in between
-    could hide a copy: harmless). Only rows whose key repeats are compared in full.
-    """
-    Z = np.concatenate([X, Y])
-    key = Z @ weights
-    order = np.argsort(key, kind="stable")  # stable: among equal rows, parents (earlier) first
-    k = key[order]
-    same = np.flatnonzero(k[1:] == k[:-1])
-    dup = np.zeros(len(Z), dtype=bool)
-    if same.size:
-        a, b = order[same], order[same + 1]
-        dup[b[(Z[a] == Z[b]).all(axis=1)]] = True
-    return dup[len(X):]
+    return offspring(Z, F, cd, N, extra, options.eliminate_duplicates, reps, pool_size, float(pm),
+                     float(options.eta_c), float(options.crossover), float(options.crossover_var),
+                     float(options.eta_m), dead, weights, rng)
 
 
 def _weights(d: int) -> np.ndarray:
@@ -155,6 +121,8 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     problem : a `Checked` problem. Returns the final population's (X, F); `minimize` keeps its
     non-dominated rows.
     """
+    from cell.moo._jit import decode
+
     xl, xu = problem.xl, problem.xu
     span = xu - xl
     dead = np.flatnonzero(span <= 0)  # fixed variables: z = 0
@@ -163,30 +131,15 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     pool_size = max(2, int(round(options.selection * N)))
     weights = _weights(d)
     reps = -(-2 * pool_size // N)
-
-    def make(n):
-        Y = _offspring(Z, F, cd, n, reps, pool_size, pm, options, rng)
-        if dead.size:
-            Y[:, dead] = 0.0
-        return Y
-
-    def decode(Z):
-        X = Z * span
-        X += xl
-        return np.minimum(X, xu, out=X)  # xl + 1·(xu − xl) may round past xu
-
     Z = rng.random((N, d))
     Z[:, dead] = 0.0
-    F = problem.evaluate(decode(Z))
+    F = problem.evaluate(decode(Z, xl, span, xu))
     Z, F, cd = _survive(Z, F, N, rng)
     extra = N // 4
     for _ in range(1, n_iter):
-        if options.eliminate_duplicates:
-            Y, rate = _unique_offspring(Z, N, make, extra, weights)
-            extra = max(N // 10, int(2.5 * rate * N) + 2)  # oversample by the duplicate rate just seen
-        else:
-            Y = make(N)
-        FY = problem.evaluate(decode(Y))
+        Y, rate = _offspring(Z, F, cd, N, extra, reps, pool_size, pm, dead, weights, options, rng)
+        extra = max(N // 10, int(2.5 * rate * N) + 2)  # oversample by the duplicate rate just seen
+        FY = problem.evaluate(decode(Y, xl, span, xu))
         Z, F, cd = _survive(np.concatenate([Z, Y]), np.concatenate([F, FY]), N, rng)
     keep = non_dominated(F)
-    return decode(Z[keep]), F[keep]
+    return decode(Z[keep], xl, span, xu), F[keep]
