@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cell.moo.archive import ArchiveOptions, GridArchive
-from cell.moo.operators import coello_mutation
+from cell.moo.mopso import mutate
 
 
 @dataclass(frozen=True)
@@ -50,6 +50,8 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
 
     problem : a `Checked` problem. Returns the archive's (X, F).
     """
+    from cell.moo._jit_swarm import move_pack
+
     xl, xu = problem.xl, problem.xu
     n, d = pop_size, problem.n_var
     archive = options.make_archive(pop_size, rng)
@@ -63,22 +65,9 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
         # r1, r2 ~ U(0, 1) as 16-bit uniforms (u + 1/2) / 2^16, four per 64-bit draw: coefficients
         # need no more resolution, and the draws are most of an iteration's cost otherwise
         u = raw.random_raw(-(-6 * n * d // 4)).view(np.uint16)[: 6 * n * d].reshape(2, 3, n, d)
-        A = np.multiply(u[0], a / 32768.0, dtype=np.float32)
-        A += np.float32(a / 65536.0 - a)  # 2a·r1 − a
-        Xl = archive.X[lead]  # (3, n, d)
-        D = np.multiply(u[1], 1.0 / 32768.0, dtype=np.float32)
-        D += np.float32(1.0 / 65536.0)  # C = 2·r2
-        D = D * Xl  # C·X_leader, in double precision
-        D -= X
-        np.abs(D, out=D)
-        D *= A
-        np.subtract(Xl, D, out=D)
-        X = D[0] + D[1]
-        X += D[2]
-        X *= 1.0 / 3.0
-        np.minimum(np.maximum(X, xl, out=X), xu, out=X)
+        move_pack(X, archive.X, lead, u, a, xl, xu)
         if options.mutation > 0:
-            coello_mutation(X, (1.0 - (t - 1) / T) ** (1.0 / options.mutation), xl, xu, rng)
+            mutate(X, (1.0 - (t - 1) / T) ** (1.0 / options.mutation), xl, xu, rng)
         archive.update(X, problem.evaluate(X))
     return archive.X, archive.F
 

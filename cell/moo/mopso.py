@@ -30,15 +30,12 @@ w = 0.9 and c1 = c2 = 2 and no velocity limit the swarm is unstable and piles on
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from cell.errors import InputError
 from cell.moo.archive import ArchiveOptions
-from cell.moo.dominance import weakly_dominates
-from cell.moo.operators import coello_mutation
 
 
 @dataclass(frozen=True)
@@ -79,6 +76,8 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
 
     problem : a `Checked` problem. Returns the archive's (X, F).
     """
+    from cell.moo._jit_swarm import fly, keep_best
+
     xl, xu = problem.xl, problem.xu
     span = xu - xl
     n, d = pop_size, problem.n_var
@@ -91,7 +90,7 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     P, PF = x.copy(), f.copy()
     archive.update(x, f)
     limit = options.vmax if options.vmax is not None else (0.5 if smpso else None)
-    vlim = None if limit is None else span * limit
+    vlim = np.full(d, np.inf) if limit is None else span * limit  # +inf: no limit
     T = max(n_iter - 1, 1)
     steps = np.arange(1, n_iter)
     w = options.w_start - (options.w_start - options.w_end) * (steps - 1) / max(T - 1, 1)
@@ -110,45 +109,30 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     for i in range(len(steps)):
         L = archive.X[archive.leaders(n)]
         if smpso:
-            v *= inertia[i]
-            v += cognitive[i] * (P - x)
-            v += social[i] * (L - x)
+            fly(x, v, P, L, inertia[i], cognitive[i], social[i], vlim, xl, xu)
         else:
             r = rng.random((2, n, d))
-            v *= w[i]
-            v += (options.c1 * r[0]) * (P - x)
-            v += (options.c2 * r[1]) * (L - x)
-        if vlim is not None:
-            np.minimum(np.maximum(v, -vlim, out=v), vlim, out=v)
-        x += v
-        xc = np.minimum(np.maximum(x, xl), xu)
-        np.negative(v, out=v, where=xc != x)  # on a bound: reverse the velocity
-        x = xc
-
+            fly(x, v, P, L, np.full((n, 1), w[i]), options.c1 * r[0], options.c2 * r[1], vlim, xl, xu)
         if options.mutation > 0:
-            coello_mutation(x, pm[i], xl, xu, rng)
-
+            mutate(x, pm[i], xl, xu, rng)
         f = problem.evaluate(x)
-        le = weakly_dominates(f, PF)
-        ge = weakly_dominates(PF, f)
-        new_dom, old_dom = le & ~ge, ge & ~le
-        if not math.isfinite(f.sum() + PF.sum()):
-            _inf_rules(f, PF, new_dom, old_dom)
-        replace = (new_dom | (~old_dom & coins[i]))[:, None]
-        P = np.where(replace, x, P)
-        PF = np.where(replace, f, PF)
+        keep_best(x, f, P, PF, coins[i])
         archive.update(x, f)
 
     return archive.X, archive.F
 
 
-def _inf_rules(f: np.ndarray, PF: np.ndarray, new_dom: np.ndarray, old_dom: np.ndarray) -> None:
-    """Degenerate (+inf) points lose against any finite one, in place on the two masks."""
-    f_bad = ~np.isfinite(f).all(axis=1)
-    p_bad = ~np.isfinite(PF).all(axis=1)
-    if f_bad.any() or p_bad.any():
-        new_dom |= ~f_bad & p_bad
-        old_dom |= f_bad & ~p_bad
-        new_dom &= ~(f_bad & ~p_bad)
-        old_dom &= ~(~f_bad & p_bad)
+def mutate(X: np.ndarray, rate: float, xl: np.ndarray, xu: np.ndarray, rng: np.random.Generator) -> None:
+    """Coello Coello, Pulido & Lechuga's (2004) mutation, in place on X (n, n_var), bounds xl, xu.
 
+    Each row is mutated with probability `rate` (the papers' pm = (1 − t/T)^(1/mutation), falling
+    over the run): one component, chosen uniformly, is redrawn uniformly within ±rate·(xu − xl) of
+    its value, clipped to the bounds. The draws: n uniforms (who), then the components, then their
+    new values; the arithmetic is the kernel `cell.moo._jit_swarm.coello_steps`.
+    """
+    from cell.moo._jit_swarm import coello_steps
+
+    u = rng.random(len(X))
+    k = np.count_nonzero(u < rate)
+    if k:
+        coello_steps(X, rate, u, rng.integers(0, X.shape[1], k), rng.random(k), xl, xu)
