@@ -10,6 +10,7 @@ bit-identical to it.
 from __future__ import annotations
 
 import numba
+import numba.experimental
 import numpy as np
 
 
@@ -356,15 +357,16 @@ def _rank_rows(F, rows, rank, base):  # pragma: no cover - compiled
     """Efficient non-dominated sort with binary search (Zhang, Tian, Cheng & Jin 2015) of F's
     `rows`: taken in lexicographic order (a row's dominators all come before it), each joins the
     first front holding none of its dominators, found by bisection (a front without one has no
-    later front with one). A front's members are checked newest first; in two objectives the
-    newest (the least f2) alone decides. Writes rank[rows] = base + front; returns the fronts' count."""
+    later front with one). Whether a front holds one: in two objectives its newest member (the
+    least f2) alone decides; in three, `_Stairs` (its members' (f2, f3) staircase, O(log size));
+    in more, its members are checked newest first. Writes rank[rows] = base + front; returns the
+    fronts' count."""
     n = rows.size
     m = F.shape[1]
-    order = rows.copy()
-    for j in range(m - 1, -1, -1):  # stable sorts, least significant objective first
-        order = order[np.argsort(F[order, j], kind="mergesort")]
+    order = _lex_order(F, rows)
     last = np.empty(n, dtype=np.int64)  # per front: the place (in order) of its newest member
     prev = np.empty(n, dtype=np.int64)  # per place: the front's member before it, -1 at the first
+    stairs = _Stairs(n) if m == 3 else _Stairs(0)
     nf = 0
     for i in range(n):
         p = order[i]
@@ -372,22 +374,16 @@ def _rank_rows(F, rows, rank, base):  # pragma: no cover - compiled
         hi = nf
         while lo < hi:
             mid = (lo + hi) // 2
-            q = last[mid]
-            beaten = False
-            while q >= 0:
-                r = order[q]
-                le = True
-                lt = False
-                for j in range(m):
-                    if F[r, j] > F[p, j]:
-                        le = False
+            if m == 3:
+                beaten = stairs.beats(F, mid, p)
+            else:
+                q = last[mid]
+                beaten = False
+                while q >= 0:
+                    if _dominates(F, order[q], p):
+                        beaten = True
                         break
-                    if F[r, j] < F[p, j]:
-                        lt = True
-                if le and lt:
-                    beaten = True
-                    break
-                q = -1 if m == 2 else prev[q]
+                    q = -1 if m == 2 else prev[q]
             if beaten:
                 lo = mid + 1
             else:
@@ -395,11 +391,154 @@ def _rank_rows(F, rows, rank, base):  # pragma: no cover - compiled
         if lo == nf:
             prev[i] = -1
             nf += 1
+            if m == 3:
+                stairs.open(lo)
         else:
             prev[i] = last[lo]
         last[lo] = i
+        if m == 3:
+            stairs.add(F, lo, p)
         rank[p] = base + lo
     return nf
+
+
+@numba.njit(cache=True, inline="always")
+def _dominates(F, r, p):  # pragma: no cover - compiled
+    """Row r dominates row p (no worse in every objective, better in one)."""
+    lt = False
+    for j in range(F.shape[1]):
+        if F[r, j] > F[p, j]:
+            return False
+        if F[r, j] < F[p, j]:
+            lt = True
+    return lt
+
+
+@numba.njit(cache=True)
+def _lex_order(F, rows):  # pragma: no cover - compiled
+    """`rows` in lexicographic order of F (stable): one sort by f1, then each run of equal f1
+    insertion-sorted by (f2, f3, ...)."""
+    m = F.shape[1]
+    order = rows[np.argsort(F[rows, 0], kind="mergesort")]
+    n = order.size
+    s = 0
+    while s < n:
+        e = s + 1
+        while e < n and F[order[e], 0] == F[order[s], 0]:
+            e += 1
+        for i in range(s + 1, e):
+            v = order[i]
+            k = i - 1
+            while k >= s:
+                u = order[k]
+                after = False
+                for j in range(1, m):
+                    if F[u, j] != F[v, j]:
+                        after = F[u, j] > F[v, j]
+                        break
+                if not after:
+                    break
+                order[k + 1] = u
+                k -= 1
+            order[k + 1] = v
+        s = e
+    return order
+
+
+@numba.experimental.jitclass([
+    ("f2", numba.float64[:]), ("f3", numba.float64[:]), ("row", numba.int64[:]),
+    ("start", numba.int64[:]), ("size", numba.int64[:]), ("cap", numba.int64[:]), ("end", numba.int64),
+])
+class _Stairs:  # pragma: no cover - compiled
+    """Per front, the staircase of its members' (f2, f3): the members whose (f2, f3) no other
+    member's weakly dominates (one of identical pairs), f2 increasing and f3 decreasing, in slices of
+    flat buffers (a full slice moves to the buffers' end at twice its size). Members join in
+    lexicographic order, so a member is no worse than a later point in f1: some member dominates
+    point p exactly when the step at p's f2 lies at or below p's f3 and is not p's copy."""
+
+    def __init__(self, n):
+        size = max(16, 4 * n)
+        self.f2 = np.empty(size)
+        self.f3 = np.empty(size)
+        self.row = np.empty(size, dtype=np.int64)
+        self.start = np.empty(max(n, 1), dtype=np.int64)
+        self.size = np.zeros(max(n, 1), dtype=np.int64)
+        self.cap = np.zeros(max(n, 1), dtype=np.int64)
+        self.end = 0
+
+    def _step(self, k, v2):
+        """The number of steps of front k with f2 <= v2."""
+        s = self.start[k]
+        lo = 0
+        hi = self.size[k]
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if self.f2[s + mid] <= v2:
+                lo = mid + 1
+            else:
+                hi = mid
+        return lo
+
+    def beats(self, F, k, p):
+        i = self._step(k, F[p, 1]) - 1
+        if i < 0:
+            return False
+        s = self.start[k]
+        if self.f3[s + i] > F[p, 2]:
+            return False
+        q = self.row[s + i]
+        return not (F[q, 0] == F[p, 0] and F[q, 1] == F[p, 1] and F[q, 2] == F[p, 2])
+
+    def _reserve(self, k, cap):
+        if self.end + cap > self.f2.size:
+            more = max(self.f2.size, cap)
+            self.f2 = np.concatenate((self.f2, np.empty(more)))
+            self.f3 = np.concatenate((self.f3, np.empty(more)))
+            self.row = np.concatenate((self.row, np.empty(more, dtype=np.int64)))
+        s = self.start[k]
+        for t in range(self.size[k]):
+            self.f2[self.end + t] = self.f2[s + t]
+            self.f3[self.end + t] = self.f3[s + t]
+            self.row[self.end + t] = self.row[s + t]
+        self.start[k] = self.end
+        self.cap[k] = cap
+        self.end += cap
+
+    def open(self, k):
+        self.size[k] = 0
+        self._reserve(k, 4)
+
+    def add(self, F, k, p):
+        v2 = F[p, 1]
+        v3 = F[p, 2]
+        hi = self._step(k, v2)  # steps [0, hi) have f2 <= v2
+        s = self.start[k]
+        if hi > 0 and self.f3[s + hi - 1] <= v3:
+            return  # weakly dominated in (f2, f3): p is a copy of that step
+        lo = hi - 1 if hi > 0 and self.f2[s + hi - 1] == v2 else hi
+        e = hi
+        while e < self.size[k] and self.f3[s + e] >= v3:
+            e += 1
+        new = self.size[k] - (e - lo) + 1
+        if new > self.cap[k]:
+            self._reserve(k, 2 * self.cap[k])
+            s = self.start[k]
+        size = self.size[k]
+        shift = 1 - (e - lo)
+        if shift > 0:
+            for t in range(size - 1, e - 1, -1):
+                self.f2[s + t + shift] = self.f2[s + t]
+                self.f3[s + t + shift] = self.f3[s + t]
+                self.row[s + t + shift] = self.row[s + t]
+        elif shift < 0:
+            for t in range(e, size):
+                self.f2[s + t + shift] = self.f2[s + t]
+                self.f3[s + t + shift] = self.f3[s + t]
+                self.row[s + t + shift] = self.row[s + t]
+        self.f2[s + lo] = v2
+        self.f3[s + lo] = v3
+        self.row[s + lo] = p
+        self.size[k] = new
 
 
 @numba.njit(cache=True)

@@ -179,3 +179,40 @@ def test_weakly_dominates_is_every_objective_no_worse(n_obj):
     expected = (A <= B).all(axis=1)
     assert 0 < expected.sum() < 200
     np.testing.assert_array_equal(weakly_dominates(A, B), expected)
+
+
+def _moocore_rank(F):
+    """moocore.pareto_rank (independent C code) with the documented +inf rule: finite rows first,
+    +inf rows ranked among themselves after them (+inf as 1e300: moocore misranks infinite entries)."""
+    import moocore
+
+    finite = np.isfinite(F).all(axis=1)
+    rank = np.empty(len(F), dtype=np.int64)
+    for rows, base in ((finite, 0), (~finite, None)):
+        if rows.any():
+            base = 0 if base is not None or not finite.any() else rank[finite].max() + 1
+            rank[rows] = np.asarray(moocore.pareto_rank(np.where(np.isinf(F[rows]), 1e300, F[rows]))) + base
+    return rank
+
+
+@pytest.mark.parametrize("m", [2, 3, 4])
+def test_rank_kernel_matches_moocore_with_ties_copies_and_inf_rows(m):
+    rng = np.random.default_rng(10 + m)
+    for trial in range(300):
+        n = int(rng.integers(1, 120))
+        F = rng.integers(0, 4, (n, m)).astype(float) if trial % 3 == 0 else rng.random((n, m))
+        if trial % 3 == 1:  # a front and its copies
+            X = rng.random((n, m))
+            F = X / np.linalg.norm(X, axis=1, keepdims=True)
+            F[rng.integers(0, n, n // 4)] = F[rng.integers(0, n, n // 4)]
+        if trial % 4 == 0:
+            F[rng.random((n, m)) < 0.1] = np.inf
+        np.testing.assert_array_equal(non_dominated_rank(F), _moocore_rank(F))
+
+
+def test_rows_holding_inf_are_ranked_by_dominance_among_themselves():
+    F = np.array([[0.0, 2.0, np.inf], [np.inf, 1.0, 1.0], [2.0, np.inf, 0.0], [np.inf, 0.0, 1.0], [1.0, 1.0, 1.0]])
+    # (inf, 0, 1) is dominated by no other +inf row: front 1, with (0, 2, inf) and (2, inf, 0)
+    # (moocore.pareto_rank on the four +inf rows puts it after them)
+    np.testing.assert_array_equal(non_dominated_rank(F), [1, 2, 1, 1, 0])
+    np.testing.assert_array_equal(non_dominated_rank(F[:4]), brute_rank(F[:4]))
