@@ -2,19 +2,19 @@
 
 `unique_front` is the unique non-dominated filter of the archive's members and the new points
 (`cell.moo.dominance.unique_non_dominated`'s set, without moocore: the members are already
-mutually non-dominated, so they are never compared with one another); `settle` truncates the
-filtered set to capacity (`crowding_truncate`'s rule, `cell.moo._jit.truncate`, or the grid's
-water-filling with ties drawn by the caller) and computes the members' hypercubes and the leaders'
-cumulative roulette weights. Imported lazily, as `cell.moo._jit`; the arithmetic is the numpy
-code's, in its order (no fastmath): results are bit-identical to it.
+mutually non-dominated, so they are never compared with one another); `settle` computes the
+members' hypercubes and the leaders' cumulative roulette weights, after the grid's truncation
+(water-filling, its ties drawn by the caller) when the set overflows. The crowding truncation is
+`cell.moo._jit.truncate`, called by the archive between the two: numba's cache does not notice
+changes in another file's kernels, so calling it from here would keep a stale copy. Imported
+lazily, as `cell.moo._jit`; the arithmetic is the numpy code's, in its order (no fastmath):
+results are bit-identical to it.
 """
 
 from __future__ import annotations
 
 import numba
 import numpy as np
-
-from cell.moo._jit import truncate
 
 
 @numba.njit(cache=True)
@@ -165,23 +165,17 @@ def _weakly_dominated(F, r, K, lo, hi):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def settle(F, capacity, grid, tie, n_div, inflation, pressure):  # pragma: no cover - compiled
-    """Truncate F (k, m), a unique non-dominated set, to `capacity` rows: the indices (ascending)
-    kept, their hypercubes (as `GridArchive._grid`) and the leaders' cumulative roulette weights
-    (a member's weight 1/count^(pressure + 1), count its cell's members).
-
-    grid : the grid's truncation (`_grid_truncate`, `tie` (2, k) its random draws) or the
-    crowding one (`crowding_truncate`'s rule, `cell.moo._jit.truncate`).
+def settle(F, capacity, tie, n_div, inflation, pressure):  # pragma: no cover - compiled
+    """The grid's truncation of F (k, m), a unique non-dominated set, to `capacity` rows
+    (`_grid_truncate`, `tie` (2, k) its random draws; none when k <= capacity): the indices
+    (ascending) kept, their hypercubes on the grid of F (`grid_cells`) and the leaders' cumulative
+    roulette weights (a member's weight 1/count^(pressure + 1), count its cell's members).
     """
-    k = F.shape[0]
-    excess = k - capacity
-    if excess > 0 and not grid:
-        keep = np.flatnonzero(truncate(F, excess)[0])
-        cells = grid_cells(F[keep], n_div, inflation)
-    else:
-        cells = grid_cells(F, n_div, inflation)
-        keep = _grid_truncate(cells, excess, tie) if excess > 0 else np.arange(k)
-        cells = cells[keep]  # the grid of the full set, until the next update
+    cells = grid_cells(F, n_div, inflation)
+    if F.shape[0] <= capacity:
+        return np.arange(F.shape[0]), cells, _roulette(cells, pressure)
+    keep = _grid_truncate(cells, F.shape[0] - capacity, tie)
+    cells = cells[keep]  # the grid of the full set, until the next update
     return keep, cells, _roulette(cells, pressure)
 
 

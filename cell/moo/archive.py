@@ -70,10 +70,11 @@ class GridArchive:
     def update(self, X: np.ndarray, F: np.ndarray) -> None:
         """Add candidates, keep the non-dominated ones (one copy of identical F), truncate to capacity.
 
-        Two compiled calls (`cell.moo._jit_archive`): the filter, then the truncation (its random
-        ties, for the grid's, drawn here in between: they depend on how many the filter kept), the
-        members' hypercubes and the leaders' roulette.
+        Compiled calls (`cell.moo._jit_archive`, `cell.moo._jit.truncate`): the filter, then the
+        crowding truncation or the grid's (its random ties drawn here: they depend on how many the
+        filter kept), the members' hypercubes and the leaders' roulette.
         """
+        from cell.moo._jit import truncate
         from cell.moo._jit_archive import settle, unique_front
 
         n_old = len(self)
@@ -84,11 +85,14 @@ class GridArchive:
         if bad >= 0:
             as_objectives(F)  # raises, naming the row and what it holds
         F = F[keep]
-        k = len(F)
-        grid = self.truncation == "grid"
-        tie = self.rng.random((2, k)) if grid and k > self.capacity else _NO_TIES
-        kept, self._cells, self._cum = settle(F, self.capacity, grid, tie, self.n_div, self.inflation,
-                                              self.pressure)
+        excess = len(F) - self.capacity
+        tie = _NO_TIES
+        if excess > 0 and self.truncation == "crowding":
+            kept = np.flatnonzero(truncate(F, excess)[0])
+            keep, F = keep[kept], F[kept]
+        elif excess > 0:
+            tie = self.rng.random((2, len(F)))
+        kept, self._cells, self._cum = settle(F, self.capacity, tie, self.n_div, self.inflation, self.pressure)
         self.X, self.F = X[keep[kept]], F[kept]
 
     def leaders(self, size: int) -> np.ndarray:
@@ -99,4 +103,4 @@ class GridArchive:
         return roulette_picks(self._cum, self.rng.random(size))
 
 
-_NO_TIES = np.empty((2, 0))  # the crowding truncation draws none
+_NO_TIES = np.empty((2, 0))  # no grid truncation, no draws

@@ -83,23 +83,47 @@ def _front(rng, n, m):
 
 
 @pytest.mark.parametrize("m", [2, 3])
-def test_crowding_settle_keeps_what_crowding_truncate_keeps(m):
-    from cell.moo._jit_archive import settle
-
+def test_crowding_archive_keeps_what_crowding_truncate_keeps(m):
     rng = np.random.default_rng(10 + m)
     for _ in range(50):
         F = _front(rng, int(rng.integers(20, 120)), m)
         capacity = int(rng.integers(1, len(F) + 5))
-        keep = settle(F, capacity, False, np.empty((2, 0)), 10, 0.1, 1.0)[0]
-        np.testing.assert_array_equal(keep, crowding_truncate(F, len(F) - capacity))
+        a = GridArchive(capacity, 10, 0.1, rng, "crowding")
+        a.update(np.arange(len(F))[:, None], F)
+        np.testing.assert_array_equal(a.X[:, 0], crowding_truncate(F, len(F) - capacity))
 
 
-def test_settle_drops_the_first_rows_of_an_all_inf_set():
-    from cell.moo._jit_archive import settle
+def test_an_all_inf_archive_loses_its_first_rows_as_crowding_truncate_does():
+    inf = np.inf
+    F = np.array([[inf, 1.0, 2.0], [inf, 2.0, 1.0], [1.0, inf, 2.0], [2.0, inf, 1.0], [inf, inf, 0.0]])
+    a = GridArchive(2, 10, 0.1, np.random.default_rng(0), "crowding")
+    a.update(np.arange(5)[:, None], F)
+    np.testing.assert_array_equal(a.X[:, 0], crowding_truncate(F, 3))
+    np.testing.assert_array_equal(a.X[:, 0], [3, 4])
 
-    F = np.array([[np.inf, 1.0], [1.0, np.inf], [np.inf, np.inf], [0.0, np.inf]])
-    np.testing.assert_array_equal(settle(F, 2, False, np.empty((2, 0)), 10, 0.1, 1.0)[0], [2, 3])
-    np.testing.assert_array_equal(crowding_truncate(F, 2), [2, 3])
+
+def test_grid_truncation_is_water_filling_with_numpys_draws():
+    """The rule as numpy code (each member's key: its cell's count minus its random place in the
+    cell, plus a random tie; the largest keys go), against the archive's kernel, same draws."""
+    rng = np.random.default_rng(6)
+    for _ in range(40):
+        F = _front(rng, int(rng.integers(20, 150)), int(rng.integers(2, 4)))
+        capacity = int(rng.integers(1, len(F)))
+        seed = int(rng.integers(1 << 30))
+        a = GridArchive(capacity, 4, 0.1, np.random.default_rng(seed), "grid")
+        a.update(np.arange(len(F))[:, None], F)
+        from cell.moo._jit_archive import grid_cells
+
+        cells = grid_cells(F, 4, 0.1)
+        k, excess = len(F), len(F) - capacity
+        tie = np.random.default_rng(seed).random((2, k))
+        order = np.argsort(cells + tie[0])
+        c = cells[order]
+        count = np.bincount(c)
+        key = count[c] - (np.arange(k) - (np.cumsum(count) - count)[c]) + tie[1]
+        gone = order[np.argsort(key)[k - excess:]]
+        np.testing.assert_array_equal(a.X[:, 0], np.setdiff1d(np.arange(k), gone))
+        np.testing.assert_array_equal(a._cells, cells[a.X[:, 0]])
 
 
 def test_grid_cells_and_roulette_follow_their_definitions():
@@ -110,7 +134,7 @@ def test_grid_cells_and_roulette_follow_their_definitions():
     for m in (2, 3):
         F = _front(rng, 60, m)
         F[:5] = F[5]  # five members share a cell with a sixth
-        keep, cells, cum = settle(F, 100, True, np.empty((2, 0)), n_div, inflation, pressure)
+        keep, cells, cum = settle(F, 100, np.empty((2, 0)), n_div, inflation, pressure)
         np.testing.assert_array_equal(keep, np.arange(60))
         lo, hi = F.min(axis=0), F.max(axis=0)
         width = (hi - lo) * (1 + 2 * inflation) / n_div
