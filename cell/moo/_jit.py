@@ -15,6 +15,63 @@ import numpy as np
 
 
 @numba.njit(cache=True)
+def argsort(x):  # pragma: no cover - compiled
+    """The stable argsort of x (n,) (no NaN): exactly `np.argsort(x, kind="mergesort")` (equal values
+    by index, -0.0 equal to 0.0), in O(n) for spread values: the finite ones go to n equal-width
+    buckets between their least and greatest (a monotone map, so the buckets are in order; -inf to
+    the first, +inf to the last), each bucket insertion-sorted (one of more than 32 merge-sorted).
+    A merge sort of a few hundred values mispredicts about half its branches (~10 us for 200)."""
+    n = x.size
+    lo = np.inf
+    hi = -np.inf
+    for i in range(n):
+        v = x[i]
+        if v != np.inf and v != -np.inf:
+            lo = min(lo, v)
+            hi = max(hi, v)
+    span = hi - lo
+    if n < 2 or not (span > 0 and span < np.inf):
+        return np.argsort(x, kind="mergesort")
+    scale = n / span
+    bucket = np.empty(n, dtype=np.int64)
+    start = np.zeros(n + 1, dtype=np.int64)
+    for i in range(n):
+        v = x[i]
+        if v == np.inf:
+            b = n - 1
+        elif v == -np.inf:
+            b = 0
+        else:
+            b = min(int((v - lo) * scale), n - 1)
+        bucket[i] = b
+        start[b + 1] += 1
+    for b in range(n):
+        start[b + 1] += start[b]
+    out = np.empty(n, dtype=np.int64)
+    fill = start[:n].copy()
+    for i in range(n):
+        b = bucket[i]
+        out[fill[b]] = i
+        fill[b] += 1
+    for b in range(n):
+        s = start[b]
+        e = start[b + 1]
+        if e - s > 32:
+            seg = out[s:e].copy()
+            out[s:e] = seg[np.argsort(x[seg], kind="mergesort")]
+            continue
+        for i in range(s + 1, e):
+            r = out[i]
+            v = x[r]
+            k = i - 1
+            while k >= s and x[out[k]] > v:
+                out[k + 1] = out[k]
+                k -= 1
+            out[k + 1] = r
+    return out
+
+
+@numba.njit(cache=True)
 def remove_one_by_one(C, ix, excess):  # pragma: no cover - compiled
     """Remove one, recompute (`crowding_truncate`'s rule) while the least crowded row is finite:
     the rows gone (≤ excess,) int64 in removal order, and the crowding distances (n,) float of the
@@ -127,7 +184,7 @@ def duplicates(X, Y, weights):  # pragma: no cover - compiled
     Z = np.concatenate((X, Y))
     n, d = Z.shape
     key = np.dot(Z, weights)  # BLAS, as numpy's Z @ weights
-    order = np.argsort(key, kind="mergesort")
+    order = argsort(key)
     dup = np.zeros(n, dtype=np.bool_)
     for p in range(n - 1):
         a = order[p]
@@ -165,7 +222,7 @@ def _make(Z, F, cd, n, reps, pool_size, pm, eta_c, prob, prob_var, eta_m, dead, 
     R = rng.random((reps, N))
     ab = np.empty(reps * N, dtype=np.int64)
     for r in range(reps):
-        ab[r * N: (r + 1) * N] = np.argsort(R[r])
+        ab[r * N: (r + 1) * N] = argsort(R[r])  # distinct keys: any sort gives this permutation
     pool = np.empty(pool_size, dtype=np.int64)
     for i in range(pool_size):  # the one that dominates, else the larger crowding, else the lower index
         a = ab[i]
@@ -186,7 +243,7 @@ def _make(Z, F, cd, n, reps, pool_size, pm, eta_c, prob, prob_var, eta_m, dead, 
     P = rng.random((laps, pool_size))
     parents = np.empty(laps * pool_size, dtype=np.int64)
     for r in range(laps):
-        parents[r * pool_size: (r + 1) * pool_size] = pool[np.argsort(P[r])]
+        parents[r * pool_size: (r + 1) * pool_size] = pool[argsort(P[r])]
     Y = sbx(Z[parents[0: 2 * n_pairs: 2]], Z[parents[1: 2 * n_pairs: 2]], eta_c, prob, prob_var, rng)
     polynomial_mutation(Y, eta_m, pm, rng)
     for j in dead:
@@ -294,14 +351,14 @@ def crowding(F, groups):  # pragma: no cover - compiled
     c_1 + ...; +inf at a group's ends in any objective."""
     n, m = F.shape
     dist = np.zeros(n)
-    order = np.argsort(groups, kind="mergesort")
+    order = argsort(groups)
     s = 0
     while s < n:
         e = s + 1
         while e < n and groups[order[e]] == groups[order[s]]:
             e += 1
         rows = order[s:e]  # the group, by index
-        by0 = rows[np.argsort(F[rows, 0], kind="mergesort")]
+        by0 = rows[argsort(F[rows, 0])]
         keep = np.ones(e - s, dtype=np.bool_)
         for a in range(e - s):  # identical rows lie in a run of equal f1, the earliest first
             b = a + 1
@@ -318,7 +375,7 @@ def crowding(F, groups):  # pragma: no cover - compiled
         k = mem.size
         for j in range(m):
             v = F[mem, j]
-            o = np.argsort(v, kind="mergesort")
+            o = argsort(v)
             span = v[o[k - 1]] - v[o[0]]
             if span <= 0:
                 span = np.inf
@@ -419,7 +476,7 @@ def _lex_order(F, rows):  # pragma: no cover - compiled
     """`rows` in lexicographic order of F (stable): one sort by f1, then each run of equal f1
     insertion-sorted by (f2, f3, ...)."""
     m = F.shape[1]
-    order = rows[np.argsort(F[rows, 0], kind="mergesort")]
+    order = rows[argsort(F[rows, 0])]
     n = order.size
     s = 0
     while s < n:
@@ -562,7 +619,7 @@ def truncate(F, excess):  # pragma: no cover - compiled
     C = np.ascontiguousarray(G.T)
     ix = np.empty((m, n), dtype=np.int64)
     for j in range(m):
-        ix[j] = np.argsort(C[j], kind="mergesort")
+        ix[j] = argsort(C[j])
     copy = np.zeros(n, dtype=np.bool_)
     s = 0
     while s < n:  # identical rows lie in a run of equal f1, by index
@@ -659,7 +716,7 @@ def survive(F, N, keys):  # pragma: no cover - compiled
         cd[whole.size:] = cd_cut[kept]
     else:
         cd[whole.size:] = crowding(G[cut[kept]], np.zeros(kept.size, dtype=np.int64))
-    best = np.argsort(keys, kind="mergesort")  # np.lexsort((keys, -cd, g)): stable sorts, last key first
-    best = best[np.argsort(-cd[best], kind="mergesort")]
-    best = best[np.argsort(g[best], kind="mergesort")]
+    best = argsort(keys)  # np.lexsort((keys, -cd, g)): stable sorts, last key first
+    best = best[argsort(-cd[best])]
+    best = best[argsort(g[best])]
     return pool[best], cd[best]
