@@ -165,18 +165,48 @@ def _weakly_dominated(F, r, K, lo, hi):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def settle(F, capacity, tie, n_div, inflation, pressure):  # pragma: no cover - compiled
-    """The grid's truncation of F (k, m), a unique non-dominated set, to `capacity` rows
-    (`_grid_truncate`, `tie` (2, k) its random draws; none when k <= capacity): the indices
-    (ascending) kept, their hypercubes on the grid of F (`grid_cells`) and the leaders' cumulative
-    roulette weights (a member's weight 1/count^(pressure + 1), count its cell's members).
+def merge_front(F_old, F_new):  # pragma: no cover - compiled
+    """`unique_front` of the archive's objectives F_old (n_old, m) followed by the new F_new:
+    the indices kept (into the rows of both, in that order), their objectives, the first bad row."""
+    n_old = F_old.shape[0]
+    F = np.empty((n_old + F_new.shape[0], F_new.shape[1]))
+    F[:n_old] = F_old
+    F[n_old:] = F_new
+    keep, bad = unique_front(F, n_old)
+    return keep, F[keep], bad
+
+
+@numba.njit(cache=True)
+def settle(F, keep, alive, capacity, tie, n_div, inflation, pressure):  # pragma: no cover - compiled
+    """The archive's new members from the filtered rows `keep` (k,) and their objectives F (k, m)
+    (`merge_front`): the rows `alive` (k,) bool (empty: all) of the crowding truncation, or the
+    grid's truncation to `capacity` (`_grid_truncate`, `tie` (2, k) its random draws; none when k
+    <= capacity). Returns the rows kept (ascending, into the rows `merge_front` numbered), their
+    objectives, their hypercubes on the grid of the set before the grid's truncation
+    (`grid_cells`) and the leaders' cumulative roulette weights (a member's weight
+    1/count^(pressure + 1), count its cell's members).
     """
+    if alive.size:
+        F = F[alive]
+        keep = keep[alive]
     cells = grid_cells(F, n_div, inflation)
-    if F.shape[0] <= capacity:
-        return np.arange(F.shape[0]), cells, _roulette(cells, pressure)
-    keep = _grid_truncate(cells, F.shape[0] - capacity, tie)
-    cells = cells[keep]  # the grid of the full set, until the next update
-    return keep, cells, _roulette(cells, pressure)
+    if F.shape[0] > capacity:
+        kept = _grid_truncate(cells, F.shape[0] - capacity, tie)
+        F = F[kept]
+        keep = keep[kept]
+        cells = cells[kept]  # the grid of the full set, until the next update
+    return keep, F, cells, _roulette(cells, pressure)
+
+
+@numba.njit(cache=True)
+def gather(A, B, rows):  # pragma: no cover - compiled
+    """The rows `rows` (k,) of A (a, d) stacked over B (b, d), without the stack: (k, d)."""
+    a = A.shape[0]
+    out = np.empty((rows.size, B.shape[1]), dtype=B.dtype)
+    for p in range(rows.size):
+        r = rows[p]
+        out[p] = A[r] if r < a else B[r - a]
+    return out
 
 
 @numba.njit(cache=True)
@@ -285,14 +315,13 @@ def roulette_picks(cum, u):  # pragma: no cover - compiled
     out = np.empty(u.size, dtype=np.int64)
     for i in range(u.size):
         x = u[i] * total
-        lo, hi = 0, k  # the first cum > x lies in [lo, hi]
-        while lo < hi:
-            mid = (lo + hi) >> 1
-            if cum[mid] > x:
-                hi = mid
-            else:
-                lo = mid + 1
-        out[i] = min(lo, k - 1)
+        base = 0  # branch-free binary search (a conditional move a step): the draws are random
+        n = k
+        while n > 1:
+            half = n >> 1
+            base = base + half if cum[base + half] <= x else base
+            n -= half
+        out[i] = min(base + (cum[base] <= x), k - 1)
     return out
 
 

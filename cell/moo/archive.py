@@ -75,25 +75,21 @@ class GridArchive:
         filter kept), the members' hypercubes and the leaders' roulette.
         """
         from cell.moo._jit import truncate
-        from cell.moo._jit_archive import settle, unique_front
+        from cell.moo._jit_archive import gather, merge_front, settle
 
-        n_old = len(self)
-        if n_old:
-            X = np.concatenate([self.X, X])
-            F = np.concatenate([self.F, F])
-        keep, bad = unique_front(F, n_old)
+        old_X, old_F = (X[:0], F[:0]) if self.F is None else (self.X, self.F)
+        keep, G, bad = merge_front(old_F, F)
         if bad >= 0:
-            as_objectives(F)  # raises, naming the row and what it holds
-        F = F[keep]
-        excess = len(F) - self.capacity
-        tie = _NO_TIES
+            as_objectives(np.concatenate([old_F, F]))  # raises, naming the row and what it holds
+        excess = len(G) - self.capacity
+        alive, tie = _ALL, _NO_TIES
         if excess > 0 and self.truncation == "crowding":
-            kept = np.flatnonzero(truncate(F, excess)[0])
-            keep, F = keep[kept], F[kept]
+            alive = truncate(G, excess)[0]
         elif excess > 0:
-            tie = self.rng.random((2, len(F)))
-        kept, self._cells, self._cum = settle(F, self.capacity, tie, self.n_div, self.inflation, self.pressure)
-        self.X, self.F = X[keep[kept]], F[kept]
+            tie = self.rng.random((2, len(G)))
+        rows, self.F, self._cells, self._cum = settle(G, keep, alive, self.capacity, tie, self.n_div,
+                                                      self.inflation, self.pressure)
+        self.X = gather(old_X, X, rows)
 
     def leaders(self, size: int) -> np.ndarray:
         """`size` archive indices drawn by roulette on hypercube density (sparser cells likelier):
@@ -104,3 +100,4 @@ class GridArchive:
 
 
 _NO_TIES = np.empty((2, 0))  # no grid truncation, no draws
+_ALL = np.empty(0, dtype=bool)  # no crowding truncation

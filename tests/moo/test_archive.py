@@ -134,8 +134,10 @@ def test_grid_cells_and_roulette_follow_their_definitions():
     for m in (2, 3):
         F = _front(rng, 60, m)
         F[:5] = F[5]  # five members share a cell with a sixth
-        keep, cells, cum = settle(F, 100, np.empty((2, 0)), n_div, inflation, pressure)
+        keep, G, cells, cum = settle(F, np.arange(60), np.empty(0, bool), 100, np.empty((2, 0)), n_div,
+                                     inflation, pressure)
         np.testing.assert_array_equal(keep, np.arange(60))
+        np.testing.assert_array_equal(G, F)
         lo, hi = F.min(axis=0), F.max(axis=0)
         width = (hi - lo) * (1 + 2 * inflation) / n_div
         idx = np.minimum(np.floor((F - lo + inflation * (hi - lo)) / width), n_div - 1).astype(int)
@@ -168,3 +170,22 @@ def test_first_distinct_takes_each_wolfs_first_picks_other_than_the_earlier_lead
         delta = next((p for p in picks[1:] if p not in (picks[0], beta)), picks[1])
         assert list(lead[:, w]) == [picks[0], beta, delta]
     assert (lead[0] != lead[1]).mean() > 0.9  # the rule does spread the leaders here
+
+
+def test_an_archive_fed_in_batches_holds_the_unique_front_of_all_it_was_given():
+    rng = np.random.default_rng(12)
+    for m in (2, 3):
+        a = GridArchive(10_000, 10, 0.1, rng, "crowding")
+        seen = np.empty((0, m))
+        for _ in range(8):
+            F = _front(rng, 30, m) * (1.0 + 0.3 * rng.random((30, 1)))  # near a front, some behind
+            if len(seen):
+                F[rng.random(30) < 0.2] = seen[rng.integers(len(seen))]  # copies of earlier rows
+            F[rng.random(30) < 0.05, -1] = np.inf
+            a.update(len(seen) + np.arange(30)[:, None], F)  # X: the row's number among all given
+            seen = np.concatenate([seen, F])
+            ref = _moocore_unique_front(seen)
+            # the first copy of a row: the earliest given, or the member it copies
+            np.testing.assert_array_equal(np.sort(seen[a.X[:, 0].astype(int)], axis=0), np.sort(seen[ref], axis=0))
+            np.testing.assert_array_equal(seen[a.X[:, 0].astype(int)], a.F)
+        assert len(a) > 20
