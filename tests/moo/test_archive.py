@@ -152,8 +152,10 @@ def test_roulette_picks_are_numpys_searchsorted():
     from cell.moo._jit_archive import roulette_picks
 
     rng = np.random.default_rng(8)
-    for k in (1, 2, 7, 100):
-        cum = np.cumsum(rng.integers(1, 4, k) ** -2.0)
+    cases = [np.cumsum(rng.integers(1, 4, k) ** -2.0) for k in (1, 2, 7, 100, 300)]
+    cases += [np.cumsum(np.full(6, 3e-310)), np.zeros(4), np.cumsum([1.0, 0.0, 0.0, 2.0, 1e-17])]
+    for cum in cases:
+        k = len(cum)
         u = np.concatenate([rng.random(500), [0.0, 1.0 - 2**-53]])
         expected = np.minimum(np.searchsorted(cum, u * cum[-1], side="right"), k - 1)
         np.testing.assert_array_equal(roulette_picks(cum, u), expected)
