@@ -129,7 +129,7 @@ def run_benchmark(problems=ARTICLE_PROBLEMS, columns=DEFAULT_COLUMNS, *, runs: i
 
 
 def _warm_up() -> None:
-    """Call each compiled kernel of cell.moo (numba, `cell.moo._jit`) once, untimed, so no run's time
+    """Call each compiled kernel of cell.moo (numba, `cell.moo._jit*`) once, untimed, so no run's time
     holds its first-call cost (numba's import and the kernels' load from the on-disk cache, ~0.5 s;
     their compilation, ~8 s CPU, when the cache is cold)."""
     front = np.linspace(0.0, 1.0, 8)[:, None] * [1.0, -1.0]
@@ -138,6 +138,8 @@ def _warm_up() -> None:
     rng = np.random.default_rng(0)
     Z = rng.random((4, 3))
     polynomial_mutation(sbx(Z, Z[::-1].copy(), 15.0, 1.0, 1.0, rng), 20.0, 1.0, rng)
+    for algorithm in ("mopso", "mogwo"):  # the archive's and the swarm's (cell.moo._jit_archive, _jit_swarm)
+        minimize(get_problem("ZDT1"), algorithm, pop_size=8, n_iter=3, seed=0)
 
 
 @dataclasses.dataclass(frozen=True)
