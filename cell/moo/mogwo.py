@@ -27,7 +27,7 @@ class MOGWOOptions(ArchiveOptions):
 
     The archive's (`ArchiveOptions`: the paper's nGrid = 10, α = 0.1; truncation "crowding" by
     default), a_start, a_end: the a schedule, linear; mutation: Coello's mutation rate (each wolf
-    with probability (1 − t/T)^(1/mutation), see `cell.moo.operators.coello_mutation`), 0 for none.
+    with probability (1 − t/T)^(1/mutation), see `cell.moo.mopso.mutate`), 0 for none.
     The paper's MOGWO is the variant "mirjalili" (grid truncation, no mutation).
 
     Why the defaults differ from the paper: positions are clipped to the bounds, which on ZDT2 puts
