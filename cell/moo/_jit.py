@@ -10,7 +10,6 @@ bit-identical to it.
 from __future__ import annotations
 
 import numba
-import numba.experimental
 import numpy as np
 
 
@@ -415,7 +414,7 @@ def _rank_rows(F, rows, rank, base):  # pragma: no cover - compiled
     `rows`: taken in lexicographic order (a row's dominators all come before it), each joins the
     first front holding none of its dominators, found by bisection (a front without one has no
     later front with one). Whether a front holds one: in two objectives its newest member (the
-    least f2) alone decides; in three, `_Stairs` (its members' (f2, f3) staircase, O(log size));
+    least f2) alone decides; in three, its members' (f2, f3) staircase (`_stairs_add`, O(log size));
     in more, its members are checked newest first. Writes rank[rows] = base + front; returns the
     fronts' count."""
     n = rows.size
@@ -423,7 +422,10 @@ def _rank_rows(F, rows, rank, base):  # pragma: no cover - compiled
     order = _lex_order(F, rows)
     last = np.empty(n, dtype=np.int64)  # per front: the place (in order) of its newest member
     prev = np.empty(n, dtype=np.int64)  # per place: the front's member before it, -1 at the first
-    stairs = _Stairs(n) if m == 3 else _Stairs(0)
+    n3 = n if m == 3 else 0
+    S = np.zeros((n3 + 1, 3), dtype=np.int64)  # three objectives: `_stairs_add`'s slices
+    V = np.empty((8 * n3 + 8, 2))
+    R = np.empty(8 * n3 + 8, dtype=np.int64)
     nf = 0
     for i in range(n):
         p = order[i]
@@ -432,7 +434,7 @@ def _rank_rows(F, rows, rank, base):  # pragma: no cover - compiled
         while lo < hi:
             mid = (lo + hi) // 2
             if m == 3:
-                beaten = stairs.beats(F, mid, p)
+                beaten = _stairs_beat(S, V, R, F, mid, p)
             else:
                 q = last[mid]
                 beaten = False
@@ -448,13 +450,11 @@ def _rank_rows(F, rows, rank, base):  # pragma: no cover - compiled
         if lo == nf:
             prev[i] = -1
             nf += 1
-            if m == 3:
-                stairs.open(lo)
         else:
             prev[i] = last[lo]
         last[lo] = i
         if m == 3:
-            stairs.add(F, lo, p)
+            _stairs_add(S, V, R, F, lo, p)
         rank[p] = base + lo
     return nf
 
@@ -502,100 +502,86 @@ def _lex_order(F, rows):  # pragma: no cover - compiled
     return order
 
 
-@numba.experimental.jitclass([
-    ("f2", numba.float64[:]), ("f3", numba.float64[:]), ("row", numba.int64[:]),
-    ("start", numba.int64[:]), ("size", numba.int64[:]), ("cap", numba.int64[:]), ("end", numba.int64),
-])
-class _Stairs:  # pragma: no cover - compiled
-    """Per front, the staircase of its members' (f2, f3): the members whose (f2, f3) no other
-    member's weakly dominates (one of identical pairs), f2 increasing and f3 decreasing, in slices of
-    flat buffers (a full slice moves to the buffers' end at twice its size). Members join in
-    lexicographic order, so a member is no worse than a later point in f1: some member dominates
-    point p exactly when the step at p's f2 lies at or below p's f3 and is not p's copy."""
+@numba.njit(cache=True, inline="always")
+def _step(S, V, k, v2):  # pragma: no cover - compiled
+    """The number of steps of front k's staircase with f2 <= v2 (see `_stairs_add`)."""
+    s = S[k, 0]
+    lo = 0
+    hi = S[k, 1]
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if V[s + mid, 0] <= v2:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
 
-    def __init__(self, n):
-        size = max(16, 4 * n)
-        self.f2 = np.empty(size)
-        self.f3 = np.empty(size)
-        self.row = np.empty(size, dtype=np.int64)
-        self.start = np.empty(max(n, 1), dtype=np.int64)
-        self.size = np.zeros(max(n, 1), dtype=np.int64)
-        self.cap = np.zeros(max(n, 1), dtype=np.int64)
-        self.end = 0
 
-    def _step(self, k, v2):
-        """The number of steps of front k with f2 <= v2."""
-        s = self.start[k]
-        lo = 0
-        hi = self.size[k]
-        while lo < hi:
-            mid = (lo + hi) // 2
-            if self.f2[s + mid] <= v2:
-                lo = mid + 1
-            else:
-                hi = mid
-        return lo
+@numba.njit(cache=True, inline="always")
+def _stairs_beat(S, V, R, F, k, p):  # pragma: no cover - compiled
+    """Some member of front k dominates row p (see `_stairs_add`): the step at p's f2 lies at or
+    below p's f3 and is not p's copy."""
+    i = _step(S, V, k, F[p, 1]) - 1
+    if i < 0:
+        return False
+    s = S[k, 0]
+    if V[s + i, 1] > F[p, 2]:
+        return False
+    q = R[s + i]
+    return not (F[q, 0] == F[p, 0] and F[q, 1] == F[p, 1] and F[q, 2] == F[p, 2])
 
-    def beats(self, F, k, p):
-        i = self._step(k, F[p, 1]) - 1
-        if i < 0:
-            return False
-        s = self.start[k]
-        if self.f3[s + i] > F[p, 2]:
-            return False
-        q = self.row[s + i]
-        return not (F[q, 0] == F[p, 0] and F[q, 1] == F[p, 1] and F[q, 2] == F[p, 2])
 
-    def _reserve(self, k, cap):
-        if self.end + cap > self.f2.size:
-            more = max(self.f2.size, cap)
-            self.f2 = np.concatenate((self.f2, np.empty(more)))
-            self.f3 = np.concatenate((self.f3, np.empty(more)))
-            self.row = np.concatenate((self.row, np.empty(more, dtype=np.int64)))
-        s = self.start[k]
-        for t in range(self.size[k]):
-            self.f2[self.end + t] = self.f2[s + t]
-            self.f3[self.end + t] = self.f3[s + t]
-            self.row[self.end + t] = self.row[s + t]
-        self.start[k] = self.end
-        self.cap[k] = cap
-        self.end += cap
-
-    def open(self, k):
-        self.size[k] = 0
-        self._reserve(k, 4)
-
-    def add(self, F, k, p):
-        v2 = F[p, 1]
-        v3 = F[p, 2]
-        hi = self._step(k, v2)  # steps [0, hi) have f2 <= v2
-        s = self.start[k]
-        if hi > 0 and self.f3[s + hi - 1] <= v3:
-            return  # weakly dominated in (f2, f3): p is a copy of that step
-        lo = hi - 1 if hi > 0 and self.f2[s + hi - 1] == v2 else hi
-        e = hi
-        while e < self.size[k] and self.f3[s + e] >= v3:
-            e += 1
-        new = self.size[k] - (e - lo) + 1
-        if new > self.cap[k]:
-            self._reserve(k, 2 * self.cap[k])
-            s = self.start[k]
-        size = self.size[k]
-        shift = 1 - (e - lo)
-        if shift > 0:
-            for t in range(size - 1, e - 1, -1):
-                self.f2[s + t + shift] = self.f2[s + t]
-                self.f3[s + t + shift] = self.f3[s + t]
-                self.row[s + t + shift] = self.row[s + t]
-        elif shift < 0:
-            for t in range(e, size):
-                self.f2[s + t + shift] = self.f2[s + t]
-                self.f3[s + t + shift] = self.f3[s + t]
-                self.row[s + t + shift] = self.row[s + t]
-        self.f2[s + lo] = v2
-        self.f3[s + lo] = v3
-        self.row[s + lo] = p
-        self.size[k] = new
+@numba.njit(cache=True)
+def _stairs_add(S, V, R, F, k, p):  # pragma: no cover - compiled
+    """Row p joins front k's staircase: per front, its members whose (f2, f3) no other member's
+    weakly dominates (one of identical pairs), f2 increasing and f3 decreasing, in a slice of the
+    flat buffers V (f2, f3) and R (rows); S[k] = (start, size, capacity), S[-1, 0] the buffers' end;
+    a full slice moves to the end at twice its size (so 8n entries always do). Members join in
+    lexicographic order, each no worse in f1 than every later point: the staircase tells whether a
+    front holds a later point's dominator in O(log size)."""
+    end = S.shape[0] - 1
+    if S[k, 2] == 0:  # a new front
+        S[k, 0] = S[end, 0]
+        S[k, 1] = 0
+        S[k, 2] = 4
+        S[end, 0] += 4
+    v2 = F[p, 1]
+    v3 = F[p, 2]
+    hi = _step(S, V, k, v2)  # steps [0, hi) have f2 <= v2
+    s = S[k, 0]
+    if hi > 0 and V[s + hi - 1, 1] <= v3:
+        return  # weakly dominated in (f2, f3): p is a copy of that step
+    lo = hi - 1 if hi > 0 and V[s + hi - 1, 0] == v2 else hi
+    e = hi
+    size = S[k, 1]
+    while e < size and V[s + e, 1] >= v3:
+        e += 1
+    new = size - (e - lo) + 1
+    if new > S[k, 2]:
+        t = S[end, 0]
+        for i in range(size):
+            V[t + i, 0] = V[s + i, 0]
+            V[t + i, 1] = V[s + i, 1]
+            R[t + i] = R[s + i]
+        S[k, 0] = t
+        S[k, 2] *= 2
+        S[end, 0] += S[k, 2]
+        s = t
+    shift = 1 - (e - lo)
+    if shift > 0:
+        for i in range(size - 1, e - 1, -1):
+            V[s + i + shift, 0] = V[s + i, 0]
+            V[s + i + shift, 1] = V[s + i, 1]
+            R[s + i + shift] = R[s + i]
+    elif shift < 0:
+        for i in range(e, size):
+            V[s + i + shift, 0] = V[s + i, 0]
+            V[s + i + shift, 1] = V[s + i, 1]
+            R[s + i + shift] = R[s + i]
+    V[s + lo, 0] = v2
+    V[s + lo, 1] = v3
+    R[s + lo] = p
+    S[k, 1] = new
 
 
 @numba.njit(cache=True)
