@@ -144,6 +144,20 @@ def remove_one_by_one(C, ix, excess):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
+def generation(Z, F, N, extra, unique, reps, pool_size, pm, eta_c, prob, prob_var, eta_m, dead, weights, xl, span,
+               xu, rng):  # pragma: no cover - compiled
+    """NSGA-II's generation but the evaluation (see `cell.moo.nsga2._generation`): `survive` of
+    (Z, F) with keys rng.random(N), then `offspring` of the survivors. Returns the survivors and
+    the children (2N, n_var) in the unit cube, the survivors' F (N, m), the children decoded
+    (`decode` with xl, span, xu) and the first batch's duplicate fraction."""
+    keep, cd = survive(F, N, rng.random(N))
+    Zs = Z[keep]
+    Y, rate = offspring(Zs, F[keep], cd, N, extra, unique, reps, pool_size, pm, eta_c, prob, prob_var, eta_m, dead,
+                        weights, rng)
+    return np.concatenate((Zs, Y)), F[keep], decode(Y, xl, span, xu), rate
+
+
+@numba.njit(cache=True)
 def offspring(Z, F, cd, N, extra, unique, reps, pool_size, pm, eta_c, prob, prob_var, eta_m, dead, weights,
               rng):  # pragma: no cover - compiled
     """NSGA-II's N children (see `cell.moo.nsga2._offspring`) of the population Z (n, n_var) in the

@@ -19,7 +19,7 @@ each (`crowding_truncate`). Measured now (ZDT2, seeds 0–29): median IGD 0.030,
 30 seeds partly collapsed (44 points, IGD 0.30; with the cut in rounds of a quarter of the
 excess: median 0.029, mean 0.051, 2 of 30); pymoo's NSGA-II, same seeds: median 0.026, mean
 0.033, 1 of 30 at 0.18.
-`_survive`, `_offspring`.
+`_survive`, `_generation`.
 
 The variables are handled scaled to the unit cube, z = (x − xl) / (xu − xl) (the operators are
 affine-equivariant per variable, see `cell.moo.operators`), and the population is kept sorted by
@@ -84,15 +84,17 @@ def _survive(Z, F, N, rng):
     return Z[keep], F[keep], cd
 
 
-def _offspring(Z, F, cd, N, extra, reps, pool_size, pm, dead, weights, options, rng):
-    """N children (unit cube) of the population Z (sorted best first, objectives F, crowding cd),
-    and the fraction of duplicates in the first batch (0.0 without duplicate elimination).
+def _generation(Z, F, N, extra, reps, pool_size, pm, dead, weights, box, options, rng):
+    """One generation but the evaluation: the survivors of (Z, F) (`_survive`), then N children of
+    them (unit cube). Returns the survivors followed by the children (2N, n_var), the survivors'
+    objectives (N, n_obj), the children decoded (N, n_var, `box` = (xl, span, xu)) and the fraction
+    of duplicates in the first batch (0.0 without duplicate elimination).
 
     The mating pool is `pool_size` winners of binary tournaments, as pymoo's NSGA-II: the one that
     dominates the other, else the larger crowding distance, else the better ranked (the lower
     index). Comparing by dominance rather than by front lets the ends of later fronts (+inf
     crowding) breed, which keeps the population spread where front 0 is short. Contestants come
-    from `reps` >= 2·pool_size / len(Z) random permutations of the population, so every member takes
+    from `reps` >= 2·pool_size / N random permutations of the survivors, so every member takes
     part in the same number of tournaments (give or take one).
     The pool's members are paired in the order of random permutations of the pool, so each
     parents as many children as the others (give or take one pair), as pymoo pairs its tournament
@@ -101,14 +103,14 @@ def _offspring(Z, F, cd, N, extra, reps, pool_size, pm, dead, weights, options, 
     children are made at once and the first N that repeat neither a parent nor an earlier child kept,
     so one batch usually does; a short batch is topped up (at most 10 more batches, then
     duplicates are let through). Copies are found among rows of equal projection on `weights`.
-    One kernel call (`cell.moo._jit.offspring`), drawing from `rng` as `sbx` and
+    One kernel call (`cell.moo._jit.generation`), drawing from `rng` as `_survive`, `sbx` and
     `polynomial_mutation` do.
     """
-    from cell.moo._jit import offspring
+    from cell.moo._jit import generation
 
-    return offspring(Z, F, cd, N, extra, options.eliminate_duplicates, reps, pool_size, float(pm),
-                     float(options.eta_c), float(options.crossover), float(options.crossover_var),
-                     float(options.eta_m), dead, weights, rng)
+    return generation(Z, np.ascontiguousarray(F), N, extra, options.eliminate_duplicates, reps, pool_size, pm,
+                      *map(float, (options.eta_c, options.crossover, options.crossover_var, options.eta_m)), dead,
+                      weights, *box, rng)
 
 
 def _weights(d: int) -> np.ndarray:
@@ -127,19 +129,18 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     span = xu - xl
     dead = np.flatnonzero(span <= 0)  # fixed variables: z = 0
     N, d = pop_size, problem.n_var
-    pm = min(0.5, 1.0 / d) if options.mutation is None else options.mutation
+    pm = float(min(0.5, 1.0 / d) if options.mutation is None else options.mutation)
     pool_size = max(2, int(round(options.selection * N)))
     weights = _weights(d)
     reps = -(-2 * pool_size // N)
     Z = rng.random((N, d))
     Z[:, dead] = 0.0
     F = problem.evaluate(decode(Z, xl, span, xu))
-    Z, F, cd = _survive(Z, F, N, rng)
     extra = N // 4
     for _ in range(1, n_iter):
-        Y, rate = _offspring(Z, F, cd, N, extra, reps, pool_size, pm, dead, weights, options, rng)
+        Z, F, X, rate = _generation(Z, F, N, extra, reps, pool_size, pm, dead, weights, (xl, span, xu), options, rng)
         extra = max(N // 10, int(2.5 * rate * N) + 2)  # oversample by the duplicate rate just seen
-        FY = problem.evaluate(decode(Y, xl, span, xu))
-        Z, F, cd = _survive(np.concatenate([Z, Y]), np.concatenate([F, FY]), N, rng)
+        F = np.concatenate([F, problem.evaluate(X)])
+    Z, F, _ = _survive(Z, F, N, rng)
     keep = non_dominated(F)
     return decode(Z[keep], xl, span, xu), F[keep]
