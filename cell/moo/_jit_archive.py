@@ -6,7 +6,10 @@ mutually non-dominated, so they are never compared with one another); `settle` c
 members' hypercubes and the leaders' cumulative roulette weights, after the grid's truncation
 (water-filling, its ties drawn by the caller) when the set overflows. The crowding truncation is
 `cell.moo._jit.truncate`, called by the archive between the two: numba's cache does not notice
-changes in another file's kernels, so calling it from here would keep a stale copy. Imported
+changes in another file's kernels, so calling it from here would keep a stale copy of a rule that
+still changes. The one exception is `cell.moo._jit.argsort`, whose results are pinned to
+`np.argsort(kind="stable")` (a stale copy could only be slower; after changing it, clear
+`cell/moo/__pycache__/_jit_archive.*`). Imported
 lazily, as `cell.moo._jit`; the arithmetic is the numpy code's, in its order (no fastmath):
 results are bit-identical to it.
 """
@@ -15,6 +18,8 @@ from __future__ import annotations
 
 import numba
 import numpy as np
+
+from cell.moo._jit import argsort
 
 
 @numba.njit(cache=True)
@@ -43,7 +48,7 @@ def unique_front(F, n_old):  # pragma: no cover - compiled
     if n == 0:
         return np.empty(0, dtype=np.int64), -1
     rows = np.flatnonzero(finite) if 0 < n_finite < n else np.arange(n)
-    order = rows[stable_order(F[rows, 0])]
+    order = rows[argsort(F[rows, 0])]
     _lexicographic_runs(F, order)
     kept = np.zeros(n, dtype=np.bool_)
     if m == 1:
@@ -250,7 +255,7 @@ def _dense(cells):  # pragma: no cover - compiled
     """Hypercubes renumbered 0, 1, ... in their order when one is ≥ 2^16."""
     if cells.max() < 1 << 16:
         return cells
-    order = _radix_order(cells.astype(np.uint64))  # cells >= 0
+    order = argsort(cells)
     out = np.empty_like(cells)
     rank = -1
     for p in range(cells.size):
@@ -268,7 +273,7 @@ def _grid_truncate(cells, excess, tie):  # pragma: no cover - compiled
     always takes from a currently fullest cell; ties among equal keys at random (tie[1])."""
     k = cells.size
     c0 = _dense(cells)
-    order = stable_order(c0 + tie[0])
+    order = argsort(c0 + tie[0])
     c = c0[order]
     count = np.bincount(c)
     start = np.cumsum(count) - count
@@ -276,7 +281,7 @@ def _grid_truncate(cells, excess, tie):  # pragma: no cover - compiled
     for p in range(k):
         key[p] = (count[c[p]] - (p - start[c[p]])) + tie[1, p]
     keep = np.ones(k, dtype=np.bool_)
-    top = stable_order(key)
+    top = argsort(key)
     for p in range(k - excess, k):
         keep[order[top[p]]] = False
     return np.flatnonzero(keep)
@@ -287,7 +292,7 @@ def _roulette(cells, pressure):  # pragma: no cover - compiled
     """Cumulative roulette weights (k,): member i weighs count_i^−(pressure + 1), count_i the
     members in its cell (the cell's 1/count^pressure shared by its members), summed in order."""
     k = cells.size
-    order = _radix_order(cells.astype(np.uint64))  # cells >= 0
+    order = argsort(cells)
     count = np.empty(k)
     s = 0
     while s < k:
@@ -361,47 +366,3 @@ def first_distinct(c):  # pragma: no cover - compiled
         out[2, w] = d
     return out
 
-
-@numba.njit(cache=True)
-def stable_order(v):  # pragma: no cover - compiled
-    """`np.argsort(v, kind="stable")` of v (n,) float without NaN (−0.0 equal to 0.0): an LSD
-    radix sort of the values' bits made order-preserving, a byte a pass (passes where every value
-    shares the byte skipped). Comparison sorts of fresh random values mispredict about half their
-    branches; this one has none that depend on the data's order."""
-    n = v.size
-    keys = np.empty(n, dtype=np.uint64)
-    bits = np.empty(1, dtype=np.float64)
-    sign = np.uint64(1) << np.uint64(63)
-    for i in range(n):
-        bits[0] = v[i] if v[i] != 0.0 else 0.0
-        b = bits.view(np.uint64)[0]
-        keys[i] = ~b if b & sign else b | sign
-    return _radix_order(keys)
-
-
-@numba.njit(cache=True)
-def _radix_order(keys):  # pragma: no cover - compiled
-    """The stable order (n,) int64 of keys (n,) uint64, least significant byte first."""
-    n = keys.size
-    order = np.arange(n)
-    spare = np.empty(n, dtype=np.int64)
-    count = np.empty(256, dtype=np.int64)
-    for shift in range(0, 64, 8):
-        s = np.uint64(shift)
-        count[:] = 0
-        for i in range(n):
-            count[(keys[i] >> s) & np.uint64(255)] += 1
-        if count.max() == n:
-            continue
-        total = 0
-        for d in range(256):
-            c = count[d]
-            count[d] = total
-            total += c
-        for p in range(n):
-            r = order[p]
-            d = (keys[r] >> s) & np.uint64(255)
-            spare[count[d]] = r
-            count[d] += 1
-        order, spare = spare, order
-    return order

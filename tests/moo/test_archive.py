@@ -192,14 +192,3 @@ def test_an_archive_fed_in_batches_holds_the_unique_front_of_all_it_was_given():
             np.testing.assert_array_equal(seen[a.X[:, 0].astype(int)], a.F)
         assert len(a) > 20
 
-
-def test_stable_order_is_numpys_stable_argsort():
-    from cell.moo._jit_archive import stable_order
-
-    rng = np.random.default_rng(13)
-    for trial in range(500):
-        n = int(rng.integers(0, 300))
-        v = [rng.random(n), rng.integers(-3, 4, n).astype(float), rng.normal(0.0, 1e3, n),
-             np.where(rng.random(n) < 0.2, np.inf, rng.random(n) - 0.5),
-             np.where(rng.random(n) < 0.5, -0.0, 0.0), np.full(n, 2.5)][trial % 6]
-        np.testing.assert_array_equal(stable_order(v), np.argsort(v, kind="stable"))
