@@ -29,9 +29,9 @@ def argsort(x):  # pragma: no cover - compiled
             lo = min(lo, v)
             hi = max(hi, v)
     span = hi - lo
-    if n < 2 or not (span > 0 and span < np.inf):
+    scale = n / span if span > 0 else np.inf
+    if n < 2 or not scale < np.inf or not span < np.inf:  # (a subnormal span overflows the scale)
         return np.argsort(x, kind="mergesort")
-    scale = n / span
     bucket = np.empty(n, dtype=np.int64)
     start = np.zeros(n + 1, dtype=np.int64)
     for i in range(n):

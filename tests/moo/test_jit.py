@@ -21,13 +21,15 @@ def test_the_kernels_load_when_an_optimiser_runs():
 
 def test_the_bucket_argsort_is_numpys_stable_argsort():
     """Equal values by index, -0.0 equal to 0.0, ±inf at the ends, clustered values (full buckets),
-    integers, sizes 0-300."""
+    integers, a subnormal or an overflowing range (a DTLZ4 run's last front: 0 and 3.8e-315), sizes
+    0-300."""
     import numpy as np
 
     from cell.moo._jit import argsort
 
     rng = np.random.default_rng(0)
-    cases = [np.zeros(0), np.ones(1), np.ones(7), np.arange(5)[::-1].copy(), rng.integers(0, 4, 200)]
+    cases = [np.zeros(0), np.ones(1), np.ones(7), np.arange(5)[::-1].copy(), rng.integers(0, 4, 200),
+             np.array([0.0, 3.8e-315]), np.array([1e-310, 0.0, 5e-324, 1e-310]), np.array([-1e308, 1e308, 0.0])]
     for _ in range(300):
         n = int(rng.integers(0, 300))
         x = rng.random(n) ** int(rng.integers(1, 12))  # up to very crowded near 0
