@@ -9,6 +9,8 @@ bit-identical to it.
 
 from __future__ import annotations
 
+import math
+
 import numba
 import numpy as np
 
@@ -292,6 +294,12 @@ def sbx(A, B, eta, prob, prob_var, rng):  # pragma: no cover - compiled
     half = n * d
     e = eta + 1.0
     ie = 1.0 / e
+    ke = int(e) if e == math.floor(e) and e <= 64.0 else -1  # see `_spread`
+    je = -1
+    if ke > 0 and ke & (ke - 1) == 0:
+        je = 0
+        while (1 << je) < ke:
+            je += 1
     for i in range(k):
         f = flat[i]
         a = Cf[f]
@@ -303,8 +311,8 @@ def sbx(A, B, eta, prob, prob_var, rng):  # pragma: no cover - compiled
         r0 = safe / (y1 * 2.0 + safe)
         r1 = safe / ((1.0 - y2) * 2.0 + safe)
         mid = 0.5 * (y1 + y2)
-        c0 = -(_spread(r0, e, ie, u[i]) * (0.5 * diff) - mid)  # -0.0 stays -0.0
-        c1 = _spread(r1, e, ie, u[i]) * (0.5 * diff) + mid
+        c0 = -(_spread(r0, e, ie, u[i], ke, je) * (0.5 * diff) - mid)  # -0.0 stays -0.0
+        c1 = _spread(r1, e, ie, u[i], ke, je) * (0.5 * diff) + mid
         c0 = min(max(c0, 0.0), 1.0)
         c1 = min(max(c1, 0.0), 1.0)
         if Rf[f] < swap_below:
@@ -315,10 +323,29 @@ def sbx(A, B, eta, prob, prob_var, rng):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, inline="always")
-def _spread(r, e, ie, u):  # pragma: no cover - compiled
-    """β_q of one child: r = 1/β, e = eta + 1, ie = 1/e, u the draw (sbx's order of operations)."""
-    t = (2.0 - r**e) * u
-    return (min(t, 1.0) * max(1.0 / (2.0 - t), 1.0)) ** ie
+def _spread(r, e, ie, u, ke, je):  # pragma: no cover - compiled
+    """β_q of one child: r = 1/β, e = eta + 1, ie = 1/e, u the draw (sbx's order of operations).
+    r^e by squaring when e is an integer (ke = e, else -1), the 1/e-th root by je square roots
+    when e = 2^je (else -1): η_c = 15, the default, takes four multiplications and four square
+    roots instead of two `pow` calls (~20 ns each, most of SBX's time), within a few ulps of them."""
+    if ke >= 0:
+        x = r
+        rp = 1.0
+        k = ke
+        while k:
+            if k & 1:
+                rp *= x
+            x *= x
+            k >>= 1
+    else:
+        rp = r**e
+    t = (2.0 - rp) * u
+    b = min(t, 1.0) * max(1.0 / (2.0 - t), 1.0)
+    if je < 0:
+        return b**ie
+    for _ in range(je):
+        b = math.sqrt(b)
+    return b
 
 
 @numba.njit(cache=True)
