@@ -138,7 +138,7 @@ def _warm_up() -> None:
     rng = np.random.default_rng(0)
     Z = rng.random((4, 3))
     polynomial_mutation(sbx(Z, Z[::-1].copy(), 15.0, 1.0, 1.0, rng), 20.0, 1.0, rng)
-    for algorithm in ("mopso", "mogwo"):  # the archive's and the swarm's (cell.moo._jit_archive, _jit_swarm)
+    for algorithm in ("mopso", "mogwo", "nsga2"):  # the archive's, the swarm's, NSGA-II's generation
         minimize(get_problem("ZDT1"), algorithm, pop_size=8, n_iter=3, seed=0)
 
 
