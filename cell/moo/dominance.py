@@ -42,16 +42,6 @@ def _finite_rows(F: np.ndarray) -> np.ndarray | None:
     return None if math.isfinite(F.sum()) else np.isfinite(F).all(axis=1)
 
 
-def weakly_dominates(A: np.ndarray, B: np.ndarray) -> np.ndarray:
-    """(n,) bool: A[i] <= B[i] in every objective, for A, B (n, n_obj) float (no validation: the
-    engine's hot loops). One comparison a column: `.all(axis=1)` over a few columns costs several
-    times more."""
-    out = A[:, 0] <= B[:, 0]
-    for j in range(1, A.shape[1]):
-        out &= A[:, j] <= B[:, j]
-    return out
-
-
 def _nd(F: np.ndarray, keep_weakly: bool) -> np.ndarray:
     n, m = F.shape
     if n <= 1:

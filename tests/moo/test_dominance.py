@@ -168,19 +168,6 @@ def test_truncation_returns_the_survivors_crowding_exactly(n_obj):
     assert computed >= 10  # copies alone cover the smaller excesses of the second set
 
 
-@pytest.mark.parametrize("n_obj", [1, 2, 3, 5])
-def test_weakly_dominates_is_every_objective_no_worse(n_obj):
-    from cell.moo.dominance import weakly_dominates
-
-    rng = np.random.default_rng(n_obj)
-    A = rng.integers(0, 3, (200, n_obj)).astype(float)  # many ties
-    B = rng.integers(0, 3, (200, n_obj)).astype(float)
-    B[:10] = np.inf
-    expected = (A <= B).all(axis=1)
-    assert 0 < expected.sum() < 200
-    np.testing.assert_array_equal(weakly_dominates(A, B), expected)
-
-
 def _moocore_rank(F):
     """moocore.pareto_rank (independent C code) with the documented +inf rule: finite rows first,
     +inf rows ranked among themselves after them (+inf as 1e300: moocore misranks infinite entries)."""
