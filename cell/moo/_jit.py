@@ -453,8 +453,8 @@ def pareto_rank(F):  # pragma: no cover - compiled
 def _rank_rows(F, rows, rank, base):  # pragma: no cover - compiled
     """Efficient non-dominated sort with binary search (Zhang, Tian, Cheng & Jin 2015) of F's
     `rows`: taken in lexicographic order (a row's dominators all come before it), each joins the
-    first front holding none of its dominators, found by bisection (a front without one has no
-    later front with one). Whether a front holds one: in two objectives its newest member (the
+    first front holding none of its dominators, found by galloping then bisection (a front without
+    one has no later front with one). Whether a front holds one: in two objectives its newest member (the
     least f2) alone decides; in three, its members' (f2, f3) staircase (`_stairs_add`, O(log size));
     in more, its members are checked newest first. Writes rank[rows] = base + front; returns the
     fronts' count."""
@@ -470,24 +470,24 @@ def _rank_rows(F, rows, rank, base):  # pragma: no cover - compiled
     nf = 0
     for i in range(n):
         p = order[i]
-        lo = 0
+        lo = 0  # fronts below lo hold a dominator of p, fronts from hi on none
         hi = nf
-        while lo < hi:
-            mid = (lo + hi) // 2
+        probe = 0
+        width = 1
+        while lo < hi:  # galloping (fronts 0, 1, 3, 7, ...: most points are in the first), then bisection
+            mid = probe if probe < hi else (lo + hi) // 2
             if m == 3:
                 beaten = _stairs_beat(S, V, R, F, mid, p)
             else:
-                q = last[mid]
-                beaten = False
-                while q >= 0:
-                    if _dominates(F, order[q], p):
-                        beaten = True
-                        break
-                    q = -1 if m == 2 else prev[q]
+                beaten = _front_beats(F, order, last, prev, mid, p, m)
             if beaten:
                 lo = mid + 1
+                if probe < hi:
+                    probe += width
+                    width *= 2
             else:
                 hi = mid
+                probe = hi
         if lo == nf:
             prev[i] = -1
             nf += 1
@@ -498,6 +498,18 @@ def _rank_rows(F, rows, rank, base):  # pragma: no cover - compiled
             _stairs_add(S, V, R, F, lo, p)
         rank[p] = base + lo
     return nf
+
+
+@numba.njit(cache=True, inline="always")
+def _front_beats(F, order, last, prev, k, p, m):  # pragma: no cover - compiled
+    """Some member of front k (`_rank_rows`'s lists) dominates row p: its newest member alone in two
+    objectives, else its members newest first."""
+    q = last[k]
+    while q >= 0:
+        if _dominates(F, order[q], p):
+            return True
+        q = -1 if m == 2 else prev[q]
+    return False
 
 
 @numba.njit(cache=True, inline="always")
