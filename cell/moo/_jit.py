@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 import numba
+import numba.typed
 import numpy as np
 
 
@@ -146,12 +147,22 @@ def remove_one_by_one(C, ix, excess):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
+def hold(rng):  # pragma: no cover - compiled
+    """A typed list holding the generator `rng` (its draws still from rng's own state): numba unboxes
+    it in ~1.5 us a call, a Generator argument in ~15 (three ctypes casts each time)."""
+    held = numba.typed.List()
+    held.append(rng)
+    return held
+
+
+@numba.njit(cache=True)
 def generation(Z, F, N, extra, unique, reps, pool_size, pm, eta_c, prob, prob_var, eta_m, dead, weights, xl, span,
-               xu, rng):  # pragma: no cover - compiled
+               xu, held):  # pragma: no cover - compiled
     """NSGA-II's generation but the evaluation (see `cell.moo.nsga2._generation`): `survive` of
-    (Z, F) with keys rng.random(N), then `offspring` of the survivors. Returns the survivors and
-    the children (2N, n_var) in the unit cube, the survivors' F (N, m), the children decoded
-    (`decode` with xl, span, xu) and the first batch's duplicate fraction."""
+    (Z, F) with keys rng.random(N), then `offspring` of the survivors, rng = held[0] (`hold`).
+    Returns the survivors and the children (2N, n_var) in the unit cube, the survivors' F (N, m),
+    the children decoded (`decode` with xl, span, xu) and the first batch's duplicate fraction."""
+    rng = held[0]
     keep, cd = survive(F, N, rng.random(N))
     Zs = Z[keep]
     Y, rate = offspring(Zs, F[keep], cd, N, extra, unique, reps, pool_size, pm, eta_c, prob, prob_var, eta_m, dead,

@@ -85,7 +85,7 @@ def _survive(Z, F, N, rng):
     return Z[keep], F[keep], cd
 
 
-def _generation(Z, F, N, extra, reps, pool_size, pm, dead, weights, box, options, rng):
+def _generation(Z, F, N, extra, reps, pool_size, pm, dead, weights, box, options, held):
     """One generation but the evaluation: the survivors of (Z, F) (`_survive`), then N children of
     them (unit cube). Returns the survivors followed by the children (2N, n_var), the survivors'
     objectives (N, n_obj), the children decoded (N, n_var, `box` = (xl, span, xu)) and the fraction
@@ -104,14 +104,14 @@ def _generation(Z, F, N, extra, reps, pool_size, pm, dead, weights, box, options
     children are made at once and the first N that repeat neither a parent nor an earlier child kept,
     so one batch usually does; a short batch is topped up (at most 10 more batches, then
     duplicates are let through). Copies are found among rows of equal projection on `weights`.
-    One kernel call (`cell.moo._jit.generation`), drawing from `rng` as `_survive`, `sbx` and
-    `polynomial_mutation` do.
+    One kernel call (`cell.moo._jit.generation`), drawing from the run's generator (held in `held`,
+    `cell.moo._jit.hold`) as `_survive`, `sbx` and `polynomial_mutation` do.
     """
     from cell.moo._jit import generation
 
     return generation(Z, np.ascontiguousarray(F), N, extra, options.eliminate_duplicates, reps, pool_size, pm,
                       *map(float, (options.eta_c, options.crossover, options.crossover_var, options.eta_m)), dead,
-                      weights, *box, rng)
+                      weights, *box, held)
 
 
 def _weights(d: int) -> np.ndarray:
@@ -124,7 +124,7 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     problem : a `Checked` problem. Returns the final population's (X, F); `minimize` keeps its
     non-dominated rows.
     """
-    from cell.moo._jit import decode
+    from cell.moo._jit import decode, hold
 
     xl, xu = problem.xl, problem.xu
     span = xu - xl
@@ -138,8 +138,9 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
     Z[:, dead] = 0.0
     F = problem.evaluate(decode(Z, xl, span, xu))
     extra = N // 4
+    held = hold(rng)
     for _ in range(1, n_iter):
-        Z, F, X, rate = _generation(Z, F, N, extra, reps, pool_size, pm, dead, weights, (xl, span, xu), options, rng)
+        Z, F, X, rate = _generation(Z, F, N, extra, reps, pool_size, pm, dead, weights, (xl, span, xu), options, held)
         extra = max(N // 10, int(2.5 * rate * N) + 2)  # oversample by the duplicate rate just seen
         F = np.concatenate([F, problem.evaluate(X)])
     Z, F, _ = _survive(Z, F, N, rng)
