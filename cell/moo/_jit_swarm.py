@@ -66,7 +66,7 @@ def keep_best(x, f, P, PF, coin):  # pragma: no cover - compiled
 
 @numba.njit(cache=True)
 def coello_steps(X, rate, u, dim, r, xl, xu):  # pragma: no cover - compiled
-    """Coello's mutation (`cell.moo.mopso.mutate`) in place on X (n, d): the rows
+    """Coello's mutation (`cell.moo.operators.coello_mutation`) in place on X (n, d): the rows
     with u (n,) < rate, in order, each redraw component dim[k] uniformly (r[k]) within
     ±rate·(xu − xl) of its value, clipped to [xl, xu]."""
     k = 0

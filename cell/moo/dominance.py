@@ -6,9 +6,11 @@ infinitely bad point: it is dominated by every all-finite row (whatever its othe
 such rows are compared with one another only when no finite row exists. NaN and `-inf` are errors.
 
 Every function takes `F : (n, n_obj) float` (a 1-D array is one objective) and is exact for any n.
-The filtering is moocore's C code (`is_nondominated`, O(n log n) in two and three objectives); the
-sorting, the crowding distance and the truncation are the compiled kernels of `cell.moo._jit`, which
-the engine's hot loops call too — there is no second implementation.
+The filtering is moocore's C code (`is_nondominated`, O(n log n) in two and three objectives), so
+the grasp search's front needs no compiler; the archives of MOPSO and MOGWO filter with their own
+kernel (`cell.moo._jit_archive.unique_front`: it skips the member-member checks an archive never
+needs, and is tested against moocore). The sorting, the crowding distance and the truncation are the
+compiled kernels of `cell.moo._jit`, which the engine's hot loops call too: one implementation each.
 """
 
 from __future__ import annotations

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cell.moo.archive import ArchiveOptions, GridArchive
-from cell.moo.mopso import mutate
+from cell.moo.operators import coello_mutation
 
 
 @dataclass(frozen=True)
@@ -27,7 +27,7 @@ class MOGWOOptions(ArchiveOptions):
 
     The archive's (`ArchiveOptions`: the paper's nGrid = 10, α = 0.1; truncation "crowding" by
     default), a_start, a_end: the a schedule, linear; mutation: Coello's mutation rate (each wolf
-    with probability (1 − t/T)^(1/mutation), see `cell.moo.mopso.mutate`), 0 for none.
+    with probability (1 − t/T)^(1/mutation), see `cell.moo.operators.coello_mutation`), 0 for none.
     The paper's MOGWO is the variant "mirjalili" (grid truncation, no mutation).
 
     Why the defaults differ from the paper: positions are clipped to the bounds, which on ZDT2 puts
@@ -67,7 +67,7 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
         u = raw.random_raw(-(-6 * n * d // 4)).view(np.uint16)[: 6 * n * d].reshape(2, 3, n, d)
         move_pack(X, archive.X, lead, u, a, xl, xu)
         if options.mutation > 0:
-            mutate(X, (1.0 - (t - 1) / T) ** (1.0 / options.mutation), xl, xu, rng)
+            coello_mutation(X, (1.0 - (t - 1) / T) ** (1.0 / options.mutation), xl, xu, rng)
         archive.update(X, problem.evaluate(X))
     return archive.X, archive.F
 

@@ -36,6 +36,7 @@ import numpy as np
 
 from cell.errors import InputError
 from cell.moo.archive import ArchiveOptions
+from cell.moo.operators import coello_mutation
 
 
 @dataclass(frozen=True)
@@ -114,25 +115,9 @@ def run(problem, pop_size: int, n_iter: int, rng: np.random.Generator, options: 
             r = rng.random((2, n, d))
             fly(x, v, P, L, np.full((n, 1), w[i]), options.c1 * r[0], options.c2 * r[1], vlim, xl, xu)
         if options.mutation > 0:
-            mutate(x, pm[i], xl, xu, rng)
+            coello_mutation(x, pm[i], xl, xu, rng)
         f = problem.evaluate(x)
         keep_best(x, f, P, PF, coins[i])
         archive.update(x, f)
 
     return archive.X, archive.F
-
-
-def mutate(X: np.ndarray, rate: float, xl: np.ndarray, xu: np.ndarray, rng: np.random.Generator) -> None:
-    """Coello Coello, Pulido & Lechuga's (2004) mutation, in place on X (n, n_var), bounds xl, xu.
-
-    Each row is mutated with probability `rate` (the papers' pm = (1 − t/T)^(1/mutation), falling
-    over the run): one component, chosen uniformly, is redrawn uniformly within ±rate·(xu − xl) of
-    its value, clipped to the bounds. The draws: n uniforms (who), then the components, then their
-    new values; the arithmetic is the kernel `cell.moo._jit_swarm.coello_steps`.
-    """
-    from cell.moo._jit_swarm import coello_steps
-
-    u = rng.random(len(X))
-    k = np.count_nonzero(u < rate)
-    if k:
-        coello_steps(X, rate, u, rng.integers(0, X.shape[1], k), rng.random(k), xl, xu)

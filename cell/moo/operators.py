@@ -46,15 +46,12 @@ def coello_mutation(X: np.ndarray, rate: float, xl: np.ndarray, xu: np.ndarray, 
 
     Each row is mutated with probability `rate` (the papers' pm = (1 − t/T)^(1/mutation), falling
     over the run): one component, chosen uniformly, is redrawn uniformly within ±rate·(xu − xl) of
-    its value, clipped to the bounds.
+    its value, clipped to the bounds. The draws: n uniforms (who), then the components, then their
+    new values; the arithmetic is the kernel `cell.moo._jit_swarm.coello_steps`.
     """
-    n, d = X.shape
-    who = np.flatnonzero(rng.random(n) < rate)
-    if who.size == 0:
-        return
-    dim = rng.integers(0, d, who.size)
-    centre = X[who, dim]
-    delta = rate * (xu[dim] - xl[dim])
-    lo = np.maximum(centre - delta, xl[dim])
-    hi = np.minimum(centre + delta, xu[dim])
-    X[who, dim] = lo + rng.random(who.size) * (hi - lo)
+    from cell.moo._jit_swarm import coello_steps
+
+    u = rng.random(len(X))
+    k = np.count_nonzero(u < rate)
+    if k:
+        coello_steps(X, rate, u, rng.integers(0, X.shape[1], k), rng.random(k), xl, xu)

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from cell.moo.mopso import mutate
+from cell.moo.operators import coello_mutation
 
 
 def _swarm(rng, n=40, d=5):
@@ -76,6 +76,6 @@ def test_mutate_redraws_one_component_of_the_chosen_rows_within_the_rate():
     expected = x.copy()
     expected[who, dim] = lo + draws.random(who.size) * (hi - lo)
     before = x.copy()
-    mutate(x, rate, xl, xu, np.random.default_rng(3))
+    coello_mutation(x, rate, xl, xu, np.random.default_rng(3))
     np.testing.assert_array_equal(x, expected)
     assert 0 < who.size < len(x) and (x != before).sum() == who.size
