@@ -13,20 +13,20 @@
 The default, "auto", is the exhaustive search; MOPSO only for a costly objective (`COSTLY`) on more
 than `EXHAUSTIVE_UP_TO_COSTLY` candidates. Measured (`python -m cell.bench.grasp --search
 --user-mesh`, hands at one end, the three default objectives, optimisers at their defaults with
-10 000 evaluations, medians, a loaded 2-core machine; seconds of the search and the first layer):
+10 000 evaluations, medians, 2-core machine, the optimisers' kernels compiled; seconds of the
+search and the first layer):
 
 | candidates | exhaustive (front) | MOPSO | NSGA-II | MOGWO | exact-front points the optimisers find |
 |---|---|---|---|---|---|
-| table 20 mm, 673 | 0.002 (48) | 0.066 | 0.17 | 0.049 | 41, 47, 39 of 48 |
-| table 10 mm, 2 788 | 0.007 (100) | 0.10 | 0.21 | 0.085 | 78, 91, 74 of 100 |
-| table 5 mm, 11 180 | 0.023 (229) | 0.35 | 0.44 | 0.33 | 141, 191, 124 of 229 |
-| table 2 mm, 69 392 | 0.19 (545) | 0.89 | 1.14 | 1.59 | 236, 313, 207 of 545 |
-| user mesh (the table's STL, 1.65 mm), 101 513 | 0.35 (642) | 2.2 | 1.3 | 2.9 | 266, 320, 220 of 642 |
-| chair 20 mm, 366 | 0.001 (56) | 0.11 | 0.39 | 0.10 | 53, 52, 45 of 56 |
+| table 20 mm, 664 | 0.002 (50) | 0.066 | 0.060 | 0.053 | 45, 48, 41 of 50 |
+| table 10 mm, 2 712 | 0.007 (107) | 0.12 | 0.11 | 0.099 | 83, 98, 76 of 107 |
+| table 5 mm, 11 052 | 0.026 (214) | 0.25 | 0.15 | 0.22 | 128, 168, 119 of 214 |
+| table 2 mm, 68 903 | 0.20 (553) | 0.77 | 0.55 | 0.69 | 231, 300, 208 of 553 |
+| user mesh (the table's STL, 1.65 mm), 101 675 | 0.26 (655) | 1.04 | 0.69 | 1.04 | 263, 342, 208 of 655 |
+| chair 20 mm, 369 | 0.001 (63) | 0.053 | 0.061 | 0.046 | 60, 57, 59 of 63 |
 
 The objectives cost about 3 µs a candidate, vectorised, and the first layer is one moocore filter,
-so evaluating every candidate is 5–100× faster than any optimiser's own overhead and exact; the
-optimisers keep 99.6–100 % of the exact front's hypervolume but miss 2–66 % of its points, more on
+so evaluating every candidate is 3–45× faster than any optimiser and exact; the optimisers keep 99.7–100 % of the exact front's hypervolume but miss 4–68 % of its points, more on
 denser sets. They visit only 260–950 distinct candidates in 10 000 evaluations, which is where
 they pay with the Ferrari–Canny objective (one 6-D hull, ms, a candidate; area, com_distance,
 force_closure on the table): 673 candidates: exhaustive 6.9 s, MOPSO 4.5 s (≈ 420 visited, 99.9 %
