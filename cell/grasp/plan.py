@@ -26,13 +26,14 @@ search and the first layer):
 | chair 20 mm, 369 | 0.001 (63) | 0.053 | 0.061 | 0.046 | 60, 57, 59 of 63 |
 
 The objectives cost about 3 µs a candidate, vectorised, and the first layer is one moocore filter,
-so evaluating every candidate is 3–45× faster than any optimiser and exact; the optimisers keep 99.7–100 % of the exact front's hypervolume but miss 4–68 % of its points, more on
-denser sets. They visit only 260–950 distinct candidates in 10 000 evaluations, which is where
-they pay with the Ferrari–Canny objective (one 6-D hull, ms, a candidate; area, com_distance,
-force_closure on the table): 673 candidates: exhaustive 6.9 s, MOPSO 4.5 s (≈ 420 visited, 99.9 %
-of the exact front's hypervolume, 101–103 of its 128 points); 2 788 candidates: 28 s against
-6.5–6.9 s (≈ 700 visited, 99.95 %). Hence the rule: a costly objective on more than 500 candidates
-(where MOPSO visits clearly fewer than the set holds) runs MOPSO; everything else is exact.
+so evaluating every candidate is 3–45× faster than any optimiser and exact; the optimisers keep
+99.7–100 % of the exact front's hypervolume but miss 4–68 % of its points, more on denser sets. They
+visit only 260–950 distinct candidates in 10 000 evaluations, which is where they pay with the
+Ferrari–Canny objective (one 6-D hull, ms, a candidate; area, com_distance, force_closure on the
+table): 673 candidates: exhaustive 6.9 s, MOPSO 4.5 s (≈ 420 visited, 99.9 % of the exact front's
+hypervolume, 101–103 of its 128 points); 2 788 candidates: 28 s against 6.5–6.9 s (≈ 700 visited,
+99.95 %). Hence the rule: a costly objective on more than 500 candidates (where MOPSO visits clearly
+fewer than the set holds) runs MOPSO; everything else is exact.
 """
 
 from __future__ import annotations
