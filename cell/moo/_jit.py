@@ -471,7 +471,7 @@ def _rank_rows(F, rows, rank, base):  # pragma: no cover - compiled
     fronts' count."""
     n = rows.size
     m = F.shape[1]
-    order = _lex_order(F, rows)
+    order = lex_order(F, rows)
     last = np.empty(n, dtype=np.int64)  # per front: the place (in order) of its newest member
     prev = np.empty(n, dtype=np.int64)  # per place: the front's member before it, -1 at the first
     n3 = n if m == 3 else 0
@@ -536,7 +536,7 @@ def _dominates(F, r, p):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def _lex_order(F, rows):  # pragma: no cover - compiled
+def lex_order(F, rows):  # pragma: no cover - compiled
     """`rows` in lexicographic order of F (stable): one sort by f1, then each run of equal f1
     insertion-sorted by (f2, f3, ...)."""
     m = F.shape[1]

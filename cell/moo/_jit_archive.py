@@ -7,11 +7,11 @@ members' hypercubes and the leaders' cumulative roulette weights, after the grid
 (water-filling, its ties drawn by the caller) when the set overflows. The crowding truncation is
 `cell.moo._jit.truncate`, called by the archive between the two: numba's cache does not notice
 changes in another file's kernels, so calling it from here would keep a stale copy of a rule that
-still changes. The one exception is `cell.moo._jit.argsort`, whose results are pinned to
-`np.argsort(kind="stable")` (a stale copy could only be slower; after changing it, clear
-`cell/moo/__pycache__/_jit_archive.*`). Imported
-lazily, as `cell.moo._jit`; the arithmetic is the numpy code's, in its order (no fastmath):
-results are bit-identical to it.
+still changes. The exceptions are `cell.moo._jit.argsort` and `lex_order`, whose results are
+pinned (numpy's stable argsort; the lexicographic order, ties by index): a stale copy could only be
+slower; after changing either, clear `cell/moo/__pycache__/_jit_archive.*`. Imported lazily, as
+`cell.moo._jit`; the arithmetic is the numpy code's, in its order (no fastmath): results are
+bit-identical to it.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from cell.moo._jit import argsort
+from cell.moo._jit import argsort, lex_order
 
 
 @numba.njit(cache=True)
@@ -48,8 +48,7 @@ def unique_front(F, n_old):  # pragma: no cover - compiled
     if n == 0:
         return np.empty(0, dtype=np.int64), -1
     rows = np.flatnonzero(finite) if 0 < n_finite < n else np.arange(n)
-    order = rows[argsort(F[rows, 0])]
-    _lexicographic_runs(F, order)
+    order = lex_order(F, rows)
     kept = np.zeros(n, dtype=np.bool_)
     if m == 1:
         kept[order[0]] = True
@@ -122,35 +121,6 @@ def _staircase_filter(F, order, kept):  # pragma: no cover - compiled
             size -= end - start - 1
         s2[start] = a
         s3[start] = b
-
-
-@numba.njit(cache=True)
-def _lexicographic_runs(F, order):  # pragma: no cover - compiled
-    """`order`, sorted stably by f1, sorted within each run of equal f1 by f2, f3, ... (ties keep
-    their order), in place: insertion sort, runs being short."""
-    n, m = order.size, F.shape[1]
-    s = 0
-    while s < n:
-        e = s + 1
-        while e < n and F[order[e], 0] == F[order[s], 0]:
-            e += 1
-        for a in range(s + 1, e):
-            r = order[a]
-            b = a
-            while b > s and _after(F, order[b - 1], r, m):
-                order[b] = order[b - 1]
-                b -= 1
-            order[b] = r
-        s = e
-
-
-@numba.njit(cache=True, inline="always")
-def _after(F, q, r, m):  # pragma: no cover - compiled
-    """Row q after row r lexicographically from the second objective on (equal: False)."""
-    for j in range(1, m):
-        if F[q, j] != F[r, j]:
-            return F[q, j] > F[r, j]
-    return False
 
 
 @numba.njit(cache=True, inline="always")
