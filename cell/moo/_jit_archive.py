@@ -140,15 +140,121 @@ def _weakly_dominated(F, r, K, lo, hi):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def merge_front(F_old, F_new):  # pragma: no cover - compiled
-    """`unique_front` of the archive's objectives F_old (n_old, m) followed by the new F_new:
-    the indices kept (into the rows of both, in that order), their objectives, the first bad row."""
+def merge_front(F_old, F_new, epsilon):  # pragma: no cover - compiled
+    """`unique_front` of the archive's objectives F_old (n_old, m) followed by the new F_new, less
+    its dominance-resistant rows (`resistant`, with `epsilon`; none when 0): the indices kept (into
+    the rows of both, in that order), their objectives, the first bad row."""
     n_old = F_old.shape[0]
     F = np.empty((n_old + F_new.shape[0], F_new.shape[1]))
     F[:n_old] = F_old
     F[n_old:] = F_new
     keep, bad = unique_front(F, n_old)
-    return keep, F[keep], bad
+    G = F[keep]
+    if epsilon > 0:
+        drop = resistant(G, epsilon)
+        if drop.any():
+            keep = keep[~drop]
+            G = G[~drop]
+    return keep, G, bad
+
+
+@numba.njit(cache=True)
+def resistant(F, epsilon):  # pragma: no cover - compiled
+    """(k,) bool, the dominance-resistant rows of a unique non-dominated set F (k, m) (Ikeda, Kita &
+    Kobayashi 2001: non-dominated only by a hair): row b is one when another row a is within e_j =
+    epsilon · range_j of it or better in every objective j (a_j <= b_j + e_j) and better by more than
+    e_i in some objective i (a_i < b_i − e_i). Near-copies (within e everywhere) are not. No row is
+    marked when F holds +inf or has fewer than 3 rows, nor all of them (then none).
+
+    Up to three objectives O(k log k): for each i, the rows a with a_1 below b's threshold (b_1 − e_1
+    for i = 1, else b_1 + e_1), taken in f1 order into a prefix-minimum tree over f2's ranks (of f3,
+    0 in two objectives), answer "some a with a_2 ≤ x and a_3 ≤ y" (strict where i says so). More
+    objectives: every pair.
+    """
+    k, m = F.shape
+    drop = np.zeros(k, dtype=np.bool_)
+    if k < 3 or m < 2:
+        return drop
+    e = np.empty(m)
+    for j in range(m):
+        lo = np.inf
+        hi = -np.inf
+        for r in range(k):
+            lo = min(lo, F[r, j])
+            hi = max(hi, F[r, j])
+        if not (hi - lo) < np.inf:
+            return drop  # +inf rows (or an overflowing range): no filter
+        e[j] = epsilon * (hi - lo)
+    if m > 3:
+        for b in range(k):
+            for a in range(k):
+                if a != b and _beats(F, a, b, e):
+                    drop[b] = True
+                    break
+    else:
+        f3 = np.zeros(k)  # two objectives: a third that never decides
+        e3 = 0.0
+        if m == 3:
+            f3[:] = F[:, 2]
+            e3 = e[2]
+        by1 = argsort(F[:, 0])
+        by2 = argsort(F[:, 1])
+        v2 = F[by2, 1]  # f2 ascending, for the ranks
+        rank2 = np.empty(k, dtype=np.int64)
+        rank2[by2] = np.arange(k)
+        # i = 1: a_1 < b_1 − e_1, a_2 <= b_2 + e_2, a_3 <= b_3 + e3
+        t = F[:, 0] - e[0]
+        _sweep(F, f3, by1, rank2, v2, t, True, F[:, 1] + e[1], False, f3 + e3, False, drop)
+        # i = 2, 3: a_1 <= b_1 + e_1 and (a_2 < b_2 − e_2, a_3 <= b_3 + e3) or (a_2 <= b_2 + e_2, a_3 < b_3 − e3)
+        t = F[:, 0] + e[0]
+        _sweep(F, f3, by1, rank2, v2, t, False, F[:, 1] - e[1], True, f3 + e3, False, drop)
+        if m == 3:
+            _sweep(F, f3, by1, rank2, v2, t, False, F[:, 1] + e[1], False, f3 - e3, True, drop)
+    if drop.all():
+        drop[:] = False
+    return drop
+
+
+@numba.njit(cache=True, inline="always")
+def _beats(F, a, b, e):  # pragma: no cover - compiled
+    """Row a within e of row b or better everywhere, and better by more than e somewhere."""
+    more = False
+    for j in range(F.shape[1]):
+        if F[a, j] > F[b, j] + e[j]:
+            return False
+        if F[a, j] < F[b, j] - e[j]:
+            more = True
+    return more
+
+
+@numba.njit(cache=True)
+def _sweep(F, f3, by1, rank2, v2, t, t_strict, x, x_strict, y, y_strict, drop):  # pragma: no cover - compiled
+    """Mark drop[b] when some row a with a_1 < t_b (<= if not t_strict) has a_2 < x_b (or <=) and
+    f3_a < y_b (or <=); rows a enter in f1 order into a tree of prefix minima of f3 over f2's
+    ranks (v2: f2 ascending), the queries b come in f1 order too (t = f1 ± e1 is monotone in f1). A
+    row never answers its own query: the strict bound of each sweep excludes its own values."""
+    k = by1.size
+    tree = np.full(k + 1, np.inf)
+    p = 0
+    for s in range(k):
+        b = by1[s]
+        while p < k and (F[by1[p], 0] < t[b] if t_strict else F[by1[p], 0] <= t[b]):
+            a = by1[p]
+            i = rank2[a] + 1
+            while i <= k:
+                tree[i] = min(tree[i], f3[a])
+                i += i & -i
+            p += 1
+        if x_strict:  # the rows with f2 < x (<= x): the first r ranks
+            r = np.searchsorted(v2, x[b], side="left")
+        else:
+            r = np.searchsorted(v2, x[b], side="right")
+        low = np.inf
+        while r > 0:
+            low = min(low, tree[r])
+            r -= r & -r
+        if low < y[b] if y_strict else low <= y[b]:
+            drop[b] = True
 
 
 @numba.njit(cache=True)

@@ -22,12 +22,12 @@ ALGORITHMS = {
 #: The one table of named variants: algorithm → variant → options over the options class's defaults.
 #: The first variant of each algorithm is its default (the options class's own defaults, which lead
 #: `cell bench`); the article's are named: MOPSO "coello" (Coello's update and grid archive, c1 = c2
-#: = 2, w 0.9 → 0.4), NSGA-II "article" (selection 50 %, mutation 1 %), MOGWO "mirjalili" (grid
-#: archive, no mutation).
+#: = 2, w 0.9 → 0.4; every non-dominated point archived), NSGA-II "article" (selection 50 %,
+#: mutation 1 %), MOGWO "mirjalili" (grid archive, no mutation, every non-dominated point archived).
 VARIANTS = {
-    "mopso": {"smpso": {}, "coello": {"velocity": "coello", "archive": "grid"}},
+    "mopso": {"smpso": {}, "coello": {"velocity": "coello", "archive": "grid", "epsilon": 0.0}},
     "nsga2": {"default": {}, "article": {"selection": 0.5, "mutation": 0.01}},
-    "mogwo": {"default": {}, "mirjalili": {"archive": "grid", "mutation": 0.0}},
+    "mogwo": {"default": {}, "mirjalili": {"archive": "grid", "mutation": 0.0, "epsilon": 0.0}},
 }
 #: The variant of each algorithm that the article ran (`cell bench --article`).
 ARTICLE = {"mopso": "coello", "nsga2": "article", "mogwo": "mirjalili"}

@@ -192,3 +192,63 @@ def test_an_archive_fed_in_batches_holds_the_unique_front_of_all_it_was_given():
             np.testing.assert_array_equal(seen[a.X[:, 0].astype(int)], a.F)
         assert len(a) > 20
 
+
+
+def _resistant_by_definition(F, epsilon):
+    """Row b goes when another row a is within e = epsilon·range or better everywhere and better
+    by more than e somewhere (every pair, numpy); none when all would, fewer than 3 rows or +inf."""
+    k = len(F)
+    if k < 3 or not np.isfinite(F).all():
+        return np.zeros(k, dtype=bool)
+    e = epsilon * (F.max(axis=0) - F.min(axis=0))
+    within = (F[:, None, :] <= F[None, :, :] + e).all(axis=2)  # [a, b]
+    beyond = (F[:, None, :] < F[None, :, :] - e).any(axis=2)
+    beats = within & beyond
+    np.fill_diagonal(beats, False)
+    drop = beats.any(axis=0)
+    return np.zeros(k, dtype=bool) if drop.all() else drop
+
+
+@pytest.mark.parametrize("m", [2, 3, 4])
+def test_resistant_rows_are_those_of_the_pairwise_definition(m):
+    from cell.moo._jit_archive import resistant
+
+    rng = np.random.default_rng(m)
+    drops = 0
+    for _ in range(300):
+        n = int(rng.integers(1, 60))
+        t = np.sort(rng.random(n))
+        F = np.column_stack([t, 1.0 - t] + [rng.random(n) for _ in range(m - 2)])
+        F[rng.random(n) < 0.2, 0] -= 1e-7  # hair-thin advantages
+        ends = np.array([[t[0] - 1e-9, 1.0 + 5.0 * rng.random()], [1.0 + 5.0 * rng.random(), -1e-9]])
+        F = np.concatenate([F, np.column_stack([ends] + [rng.random(2) for _ in range(m - 2)])])  # beyond each end
+        if rng.random() < 0.3:
+            F = np.round(F, 2)  # ties
+        F = np.ascontiguousarray(F[_moocore_unique_front(F)])
+        epsilon = float(rng.choice([1e-5, 1e-3, 0.03, 0.2]))
+        expected = _resistant_by_definition(F, epsilon)
+        np.testing.assert_array_equal(resistant(F, epsilon), expected)
+        drops += expected.sum()
+    assert drops > 150  # the sets exercise the rule
+
+
+def test_an_archive_with_epsilon_drops_a_dominance_resistant_point_and_keeps_it_without():
+    # a ZDT6-like front f2 = 1 - f1^2 from its end at f1 = 0.28, and a point a hair below that end
+    # in f1 but far above the front: non-dominated, and what the epsilon filter is for
+    f1 = np.linspace(0.28, 1.0, 50)
+    F = np.column_stack([f1, 1.0 - f1**2])
+    far = np.array([[0.28 - 1e-9, 7.5]])
+    X = np.zeros((51, 1))
+    for epsilon, kept in ((1e-5, 50), (0.0, 51)):
+        a = GridArchive(100, 10, 0.1, np.random.default_rng(0), "crowding", epsilon=epsilon)
+        a.update(X, np.concatenate([F, far]))
+        assert len(a) == kept
+        assert (a.F[:, 1].max() == 7.5) == (epsilon == 0.0)
+
+
+def test_epsilon_must_be_a_fraction():
+    from cell.moo.mopso import MOPSOOptions
+
+    for bad in (-1e-3, 1.0):
+        with pytest.raises(InputError, match=r"epsilon must be in \[0, 1\)"):
+            MOPSOOptions(epsilon=bad)
