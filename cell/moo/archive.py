@@ -18,11 +18,12 @@ import numpy as np
 
 from cell.errors import InputError
 from cell.moo.dominance import as_objectives
+from cell.moo.select import EPSILON, RunOptions
 
 
 @dataclass(frozen=True)
-class ArchiveOptions:
-    """The archive's options, shared by `MOPSOOptions` and `MOGWOOptions`.
+class ArchiveOptions(RunOptions):
+    """The archive's options, shared by `MOPSOOptions` and `MOGWOOptions` (and `final`, `RunOptions`).
 
     archive_size : archive capacity, the size of the returned set (None: pop_size).
     n_div : grid intervals per objective. inflation : grid widening (a fraction of the range).
@@ -32,6 +33,7 @@ class ArchiveOptions:
     epsilon : dominance-resistant members go (`cell.moo._jit_archive.resistant`: another member is
         within epsilon × the archive's range of it or better in every objective and better by more
         somewhere); 0 keeps every non-dominated point (the papers' archive).
+    final : the set returned (`RunOptions`).
 
     Why epsilon: on ZDT6 the archive kept 1–2 points with f1 a hair below the front's end and f2
     up to 7.8 (the front's is at most 0.92): non-dominated, far from the front, and stretching the
@@ -49,9 +51,10 @@ class ArchiveOptions:
     inflation: float = 0.1
     pressure: float = 1.0
     archive: str = "grid"
-    epsilon: float = 1e-5
+    epsilon: float = EPSILON
 
     def __post_init__(self):
+        super().__post_init__()
         if self.archive_size is not None and int(self.archive_size) < 1:
             raise InputError(f"archive_size must be a positive integer or None, got {self.archive_size!r}")
         if int(self.n_div) < 1:

@@ -12,6 +12,7 @@ import numpy as np
 from cell.errors import InputError, UnknownName
 from cell.moo.dominance import non_dominated
 from cell.moo.problem import Checked
+from cell.moo.select import Pool, spread
 
 #: algorithm name → (module, options class name); each module has `run(problem, pop_size, n_iter, rng, options)`.
 ALGORITHMS = {
@@ -23,11 +24,12 @@ ALGORITHMS = {
 #: The first variant of each algorithm is its default (the options class's own defaults, which lead
 #: `cell bench`); the article's are named: MOPSO "coello" (Coello's update and grid archive, c1 = c2
 #: = 2, w 0.9 → 0.4; every non-dominated point archived), NSGA-II "article" (selection 50 %,
-#: mutation 1 %), MOGWO "mirjalili" (grid archive, no mutation, every non-dominated point archived).
+#: mutation 1 %), MOGWO "mirjalili" (grid archive, no mutation, every non-dominated point archived);
+#: each returns its own final set, as the papers do (`final="last"`, see `cell.moo.select`).
 VARIANTS = {
-    "mopso": {"smpso": {}, "coello": {"velocity": "coello", "archive": "grid", "epsilon": 0.0}},
-    "nsga2": {"default": {}, "article": {"selection": 0.5, "mutation": 0.01}},
-    "mogwo": {"default": {}, "mirjalili": {"archive": "grid", "mutation": 0.0, "epsilon": 0.0}},
+    "mopso": {"smpso": {}, "coello": {"velocity": "coello", "archive": "grid", "epsilon": 0.0, "final": "last"}},
+    "nsga2": {"default": {}, "article": {"selection": 0.5, "mutation": 0.01, "final": "last"}},
+    "mogwo": {"default": {}, "mirjalili": {"archive": "grid", "mutation": 0.0, "epsilon": 0.0, "final": "last"}},
 }
 #: The variant of each algorithm that the article ran (`cell bench --article`).
 ARTICLE = {"mopso": "coello", "nsga2": "article", "mogwo": "mirjalili"}
@@ -35,7 +37,8 @@ ARTICLE = {"mopso": "coello", "nsga2": "article", "mogwo": "mirjalili"}
 
 @dataclass(frozen=True)
 class Result:
-    """The final non-dominated set of one run.
+    """The final non-dominated set of one run (with `final="spread"`, the default, in two objectives:
+    at most archive_size / pop_size points spread along the front from every point evaluated).
 
     X : (k, n_var) float, decision vectors, within [xl, xu]. F : (k, n_obj) float, their objectives.
     n_eval : evaluations used (pop_size · n_iter). time : wall time, s. algorithm, variant : names.
@@ -96,6 +99,11 @@ def minimize(problem, algorithm: str = "mopso", pop_size: int = 100, n_iter: int
     options : fields of the algorithm's options dataclass (`MOPSOOptions`, `NSGA2Options`,
         `MOGWOOptions`), over the variant's; an unknown name raises.
 
+    The set returned is the options' `final` (`cell.moo.select`): by default, in two objectives, the
+    points of every evaluated point's non-dominated set spread evenly along the front, as many as
+    the archive (archive_size, None: pop_size) or population holds; "last": the run's own final set.
+    `time` includes that selection.
+
     Raises `ProblemError` (bad bounds, wrong F shape, NaN), `UnknownName`, `InputError` — all `ValueError`.
     """
     if isinstance(problem, str):
@@ -109,6 +117,8 @@ def minimize(problem, algorithm: str = "mopso", pop_size: int = 100, n_iter: int
     pop_size = _int_at_least(pop_size, 2, "pop_size")
     n_iter = _int_at_least(n_iter, 1, "n_iter")
     checked = Checked(problem)
+    if opts.final == "spread" and checked.n_obj == 2:
+        checked.pool = Pool()
     try:
         rng = np.random.default_rng(seed)
     except (TypeError, ValueError) as exc:
@@ -116,9 +126,14 @@ def minimize(problem, algorithm: str = "mopso", pop_size: int = 100, n_iter: int
     module = importlib.import_module(ALGORITHMS[algorithm][0])
     t0 = _time.perf_counter()
     X, F = module.run(checked, pop_size, n_iter, rng, opts)
-    elapsed = _time.perf_counter() - t0
     keep = non_dominated(F)
     X, F = np.array(X[keep]), np.array(F[keep])
+    if checked.pool is not None:
+        X_pool, F_pool = checked.pool.front()
+        if len(F_pool):
+            pick = spread(F_pool, getattr(opts, "archive_size", None) or pop_size)
+            X, F = X_pool[pick], F_pool[pick]
+    elapsed = _time.perf_counter() - t0
     X.setflags(write=False)
     F.setflags(write=False)
     return Result(X=X, F=F, n_eval=checked.n_eval, time=elapsed, algorithm=algorithm, variant=variant,

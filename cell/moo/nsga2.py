@@ -39,10 +39,11 @@ import numpy as np
 
 from cell.errors import InputError
 from cell.moo.dominance import non_dominated
+from cell.moo.select import RunOptions
 
 
 @dataclass(frozen=True)
-class NSGA2Options:
+class NSGA2Options(RunOptions):
     """Options of `minimize(..., algorithm="nsga2")`.
 
     selection : fraction of the population put in the mating pool by binary tournament, (0, 1].
@@ -50,6 +51,7 @@ class NSGA2Options:
     crossover_var : per-variable SBX probability in a crossed pair. eta_c, eta_m : distribution indices.
     eliminate_duplicates : children identical to a population member or to an earlier child are
         made again (up to 10 attempts) before they are evaluated, as pymoo does.
+    final : the set returned (`RunOptions`).
     """
 
     selection: float = 1.0
@@ -61,6 +63,7 @@ class NSGA2Options:
     eliminate_duplicates: bool = True
 
     def __post_init__(self):
+        super().__post_init__()
         if not 0.0 < self.selection <= 1.0:
             raise InputError(f"selection must be in (0, 1], got {self.selection!r}")
         if self.mutation is not None and not 0.0 <= self.mutation <= 1.0:

@@ -46,12 +46,12 @@ def problem_name(problem) -> str:
 class Checked:
     """A validated view of a user's problem: float bounds and an `evaluate` that checks F.
 
-    Counts evaluations in `n_eval`. Raises `ProblemError` (a `ValueError`) naming the problem and
-    what was expected.
+    Counts evaluations in `n_eval`; offers every evaluated (X, F) to `pool` (a `cell.moo.select.Pool`,
+    or None). Raises `ProblemError` (a `ValueError`) naming the problem and what was expected.
     """
 
-    def __init__(self, problem):
-        self.problem = problem
+    def __init__(self, problem, pool=None):
+        self.problem, self.pool = problem, pool
         self.name = problem_name(problem)
         for attr in ("n_var", "n_obj", "xl", "xu", "evaluate"):
             if not hasattr(problem, attr):
@@ -109,6 +109,8 @@ class Checked:
                 f"(x = {np.array2string(X[row], precision=6)}); expected numbers or +inf"
             )
         self.n_eval += n
+        if self.pool is not None:
+            self.pool.add(X, F)
         return F
 
 
