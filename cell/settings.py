@@ -218,8 +218,10 @@ class MotionSettings(_Validated):
     SECTION = "motion"
     time_budget: float = _setting(1.0, "s, wall time the transit planner may spend per attempt",
                                   _positive, "a finite time > 0 s")
-    attempts: int = _setting(4, "transit plans tried (seeds derived from the plan's) before NoPath",
+    attempts: int = _setting(8, "transit plans tried (seeds derived from the plan's) before NoPath",
                              lambda v: v >= 1, "an integer >= 1")
+    transits: int = _setting(4, "transits planned and timed before the fastest checked one is kept "
+                             "(capped by attempts)", lambda v: v >= 1, "an integer >= 1")
     link_step: float = _setting(0.01, "m, largest motion of any robot point between two collision checks",
                                 _positive, "a finite distance > 0 m (e.g. 0.01)")
     approach_step: float = _setting(0.005, "m, TCP step of the IK-tracked straight approach",

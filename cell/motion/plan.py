@@ -17,7 +17,9 @@ are chosen so that no robot point moves more than `[motion].link_step` m between
 (`cell.motion.sweep` bounds that from the joint steps). The jaw
 geometries may touch the object only in the last `[motion].touch_distance` m of the approach and
 while closing. When a transit fails the check (roboplan's mirror of the scene is coarser than the
-checker), another is planned from a seed derived from the plan's, up to `[motion].attempts`.
+checker), another is planned from a seed derived from the plan's, up to `[motion].attempts`. Of the
+first `[motion].transits` transits planned, the one with the shortest timed duration that passes the
+check is kept (the RRT's paths differ by seed: on the stool, 3.95–6.23 s over eight seeds).
 """
 
 from __future__ import annotations
@@ -103,18 +105,28 @@ def plan_motion(robot: Robot, checker: CollisionChecker, q_start, q_pregrasp, q_
     timed_close = time_path(robot, np.array([q_open, q_grasp]), **timing)
     _verify(checker, timed_close.q, "close", radii, np.ones(len(timed_close.q), dtype=bool))
 
-    reasons = []
+    reasons, timed_rest = [], [timed_open, timed_approach, timed_close]
+    planned = []                                       # (timed transit, its waypoints), not yet checked
     for attempt in range(settings.attempts):
         try:
             transit = plan_transit(checker, q_start, pre_transit, seed=_derive(seed, attempt),
                                    time_budget=settings.time_budget)
-            timed_transit = time_path(robot, transit, **timing)
-            _verify(checker, timed_transit.q, "transit", radii)
+            planned.append((time_path(robot, transit, **timing), transit))
         except NoPath as exc:
             reasons.append(exc.reason)
+        straight = bool(planned) and len(planned[-1][1]) == 2       # every attempt would give it again
+        if len(planned) < settings.transits and attempt + 1 < settings.attempts and not straight:
             continue
-        return _assemble(robot, oMbase, parts, [timed_transit, timed_open, timed_approach, timed_close],
-                         np.vstack([transit, approach]))
+        for timed_transit, transit in sorted(planned, key=lambda p: p[0].t[-1]):   # the fastest first
+            try:
+                _verify(checker, timed_transit.q, "transit", radii)
+            except NoPath as exc:
+                reasons.append(exc.reason)
+                continue
+            return _assemble(robot, oMbase, parts, [timed_transit, *timed_rest], np.vstack([transit, approach]))
+        if straight:
+            break
+        planned = []
     raise NoPath(f"transit: no checked path in {settings.attempts} attempts ({reasons[-1]}); raise "
                  f"[motion].time_budget or [motion].attempts, or move q_start")
 

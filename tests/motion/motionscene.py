@@ -1,7 +1,8 @@
 """A built-in scenario's scene for the motion tests, independent of `cell.plan`: the checker with the
 posed person, a grasp `cell.plan` chose (frozen in grasps.json — table/Panda from the planner's record
-of commit bdc12c0, table/UR10 from its 12 kg table record — so that these tests do not move with the
-planner's records), its pre-grasp by IK 0.10 m back along the approach, and the jaw widths."""
+of commit bdc12c0, table/UR10 from its 12 kg table record, stool/Panda from commit 2750b23's plan — so
+that these tests do not move with the planner's records), its pre-grasp by IK 0.10 m back along the
+approach, and the jaw widths."""
 
 from __future__ import annotations
 

@@ -160,3 +160,26 @@ def test_the_arm_can_drive_its_motion_within_its_effort_limits(robot):
     finally:
         model.gravity.linear = world
     assert 0.05 < ratio < 1.0      # gravity alone loads the arm; the motion stays within the limits
+
+
+def _transit_duration(m) -> float:
+    """s, time at which the transit ends (the first sample of the next segment)."""
+    return float(m.t[np.argmax(m.segment == m.segments.index("transit") + 1)])
+
+
+def test_of_several_transits_the_fastest_checked_one_is_kept():
+    """On the stool the RRT's transit differs by seed: the best of eight is faster than the first checked one
+    alone, and ends where it should."""
+    s = scene("stool", "panda")
+    plans = {n: plan_motion(s.robot, s.checker, s.q_start, s.q_pregrasp, s.q_grasp, opening=s.opening,
+                            person=s.person, settings=MotionSettings(transits=n))
+             for n in (1, 8)}
+    for m in plans.values():                           # not the straight joint-space segment
+        Q = m.q[m.segment == 0]
+        u = (Q[-1] - Q[0]) / np.linalg.norm(Q[-1] - Q[0])
+        off = (Q - Q[0]) - np.outer((Q - Q[0]) @ u, u)
+        assert np.max(np.linalg.norm(off, axis=1)) > 0.05
+    assert _transit_duration(plans[8]) < _transit_duration(plans[1])       # 4.35 s against 5.91 s
+    for m in plans.values():
+        np.testing.assert_array_equal(m.q[0], s.q_start)
+        np.testing.assert_allclose(m.q[-1], s.q_grasp, atol=1e-9)
