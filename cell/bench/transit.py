@@ -5,7 +5,7 @@ plan seeds, and the plan's wall time, for each N.
 
 Each scenario is planned with its own robot for seeds 0 … seeds−1 and each N (attempts = 2N, at
 least the default, so that N transits are planned when some fail the check); the
-transit's duration (s, to the first sample of the "open" segment) is summarised as mean (min–max),
+transit's duration (s, `Motion.segment_duration`) is summarised as mean (min–max),
 the plan's wall time as the median of the seeds after the first (warm).
 """
 
@@ -44,7 +44,7 @@ def main(argv=None) -> int:
                 start = time.perf_counter()
                 motion = plan(case, seed=seed).motion
                 walls.append(time.perf_counter() - start)
-                durations.append(float(motion.t[np.argmax(motion.segment == motion.segments.index("open"))]))
+                durations.append(motion.segment_duration("transit"))
             d = np.array(durations)
             print(f"| {name} | {scenario.robot} | {n} | {d.mean():.2f} ({d.min():.2f}–{d.max():.2f}) | "
                   f"{1000 * np.median(walls[1:] or walls):.0f} |")

@@ -19,7 +19,8 @@ geometries may touch the object only in the last `[motion].touch_distance` m of 
 while closing. When a transit fails the check (roboplan's mirror of the scene is coarser than the
 checker), another is planned from a seed derived from the plan's, up to `[motion].attempts`. Of the
 first `[motion].transits` transits planned, the one with the shortest timed duration that passes the
-check is kept (the RRT's paths differ by seed: on the stool, 3.95–6.23 s over eight seeds).
+check is kept (the RRT's paths differ by seed: the stool's first checked transit takes 4.01–6.30 s
+over eight plan seeds, the best of four 3.32–5.49 s; `python -m cell.bench.transit`).
 """
 
 from __future__ import annotations
@@ -66,6 +67,14 @@ class Motion:
     duration: float
     clearance: dict[str, float]
     path: np.ndarray
+
+    def segment_duration(self, name: str) -> float:
+        """s, time from the first sample of segment `name` (one of `segments`) to the first of the next
+        (or to the end)."""
+        k = self.segments.index(name)
+        start = self.t[np.argmax(self.segment == k)]
+        end = self.t[np.argmax(self.segment == k + 1)] if k + 1 < len(self.segments) else self.t[-1]
+        return float(end - start)
 
 
 def plan_motion(robot: Robot, checker: CollisionChecker, q_start, q_pregrasp, q_grasp, *, opening: float,

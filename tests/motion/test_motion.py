@@ -39,6 +39,8 @@ def test_motion_starts_at_start_ends_at_grasp_within_limits(robot):
     assert np.all(np.abs(mean) <= vmax * (1 + 1e-6))
     np.testing.assert_array_equal(m.qd[[0, -1]], 0.0)
     assert [m.segments[k] for k in dict.fromkeys(m.segment.tolist())] == list(m.segments)
+    assert sum(m.segment_duration(name) for name in m.segments) == pytest.approx(m.duration)
+    assert all(m.segment_duration(name) > 0 for name in m.segments)
 
 
 def _world(s):
@@ -162,11 +164,6 @@ def test_the_arm_can_drive_its_motion_within_its_effort_limits(robot):
     assert 0.05 < ratio < 1.0      # gravity alone loads the arm; the motion stays within the limits
 
 
-def _transit_duration(m) -> float:
-    """s, time at which the transit ends (the first sample of the next segment)."""
-    return float(m.t[np.argmax(m.segment == m.segments.index("transit") + 1)])
-
-
 def test_of_several_transits_the_fastest_checked_one_is_kept():
     """On the stool the RRT's transit differs by seed: the best of eight is faster than the first checked one
     alone, and ends where it should."""
@@ -179,7 +176,7 @@ def test_of_several_transits_the_fastest_checked_one_is_kept():
         u = (Q[-1] - Q[0]) / np.linalg.norm(Q[-1] - Q[0])
         off = (Q - Q[0]) - np.outer((Q - Q[0]) @ u, u)
         assert np.max(np.linalg.norm(off, axis=1)) > 0.05
-    assert _transit_duration(plans[8]) < _transit_duration(plans[1])       # 4.35 s against 5.91 s
+    assert plans[8].segment_duration("transit") < plans[1].segment_duration("transit")   # 4.35 s, 5.91 s
     for m in plans.values():
         np.testing.assert_array_equal(m.q[0], s.q_start)
         np.testing.assert_allclose(m.q[-1], s.q_grasp, atol=1e-9)
