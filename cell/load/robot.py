@@ -8,12 +8,17 @@ For one robot contact (`point`, closing `axis`, world frame) and the arm at q, o
    three-point-contact split of `inertial_load` (`cell.grasp.metrics.contact_forces`): f_L, f_R on the
    person's hands, f on the robot contact (N, world; the force each applies to the object). Point
    contacts pass no moment, so the gripper is asked for a force only.
-2. **Torques.** The object pushes on the gripper with −f at `point`; holding still, the arm needs
-   τ = g(q) + Jᵀ [f; (point − tcp) × f] (Pinocchio's `computeGeneralizedGravity` with the world's
-   gravity seen in the base frame, and the TCP's `LOCAL_WORLD_ALIGNED` frame Jacobian; the gripper's
-   and the arm's own masses are the URDF's inertias). Quasi-static: the arm's own inertial torques
-   during the motions are left out. Ratio `torque` = max over motions and arm joints of
-   |τ_j| / effort_j (URDF effort limits).
+2. **Torques.** The object pushes on the gripper with −f at `point`, and the arm moves with it: at
+   the start of each motion, from rest (q̇ = 0, so no Coriolis or centrifugal terms),
+   τ = M(q) q̈ + g(q) + Jᵀ [f; (point − tcp) × f], where q̈ = J⁺ [a + α × (tcp − com); α] is the
+   least-norm joint acceleration that moves the TCP with the object (a, α: the object's linear
+   acceleration at its CoM and its angular one; J⁺ the pseudo-inverse of the TCP's
+   `LOCAL_WORLD_ALIGNED` frame Jacobian over the arm joints: J⁻¹ on a 6-joint arm, the least joint
+   acceleration on the Panda; at a singularity the least-squares one). M from Pinocchio's `crba`,
+   g from `computeGeneralizedGravity` with the world's gravity seen in the base frame; the gripper's
+   and the arm's own masses are the URDF's inertias. The arm's own inertia raises the built-in plans'
+   torque ratios by 0.05–0.08 (stool/Panda 0.49 → 0.57, chair/UR5 0.27 → 0.34). Ratio `torque` =
+   max over motions and arm joints of |τ_j| / effort_j (URDF effort limits).
 3. **Payload.** The mass the robot holds at rest, |f_rest| / |g|, plus the gripper's mass, against
    the rated payload (`Robot.payload`, gripper included as datasheets count it).
 4. **Grip (pad-friction model).** Each pad squeezes with `grip_force` F; Coulomb friction on the two
@@ -37,7 +42,7 @@ import pinocchio as pin
 
 from cell.errors import LoadError
 from cell.geometry import as_rigid
-from cell.grasp.metrics import GRAVITY, contact_forces, motion_wrenches
+from cell.grasp.metrics import GRAVITY, contact_forces, motion_wrenches, post_grasp_motions
 from cell.settings import LoadSettings
 
 #: The ratios a `Load` reports, in the order `Load.worst` breaks ties.
@@ -147,6 +152,8 @@ class Share:
     point_base: np.ndarray        # (3,) m, the contact in the base frame
     forces_base: np.ndarray       # (K, 3) N, the robot's force on the object per motion, base frame
     gravity_base: np.ndarray      # (3,) m/s², gravity in the base frame
+    com_base: np.ndarray          # (3,) m, the object's CoM in the base frame
+    accels_base: np.ndarray       # (K, 6) the object's [a at the CoM, m/s²; α, rad/s²] per motion, base frame
 
     def loads(self, Q) -> tuple[Load, ...]:
         """One `Load` per configuration Q (m, nq) (or (nq,) for one)."""
@@ -155,7 +162,7 @@ class Share:
         if Q.shape[1] != robot.model.nq or not np.all(np.isfinite(Q)) or len(Q) == 0:
             raise LoadError(f"robot_loads: Q has shape {Q.shape}; expected (m, {robot.model.nq}) finite "
                             f"joint values of the {robot.name}, m >= 1")
-        tau = _joint_torques(robot, Q, self.point_base, self.forces_base, self.gravity_base)  # (m, K, n_arm)
+        tau = _joint_torques(robot, Q, self)                                  # (m, K, n_arm)
         effort = robot.model.effortLimit[robot.arm_q]
         ratio = np.abs(tau) / effort                                          # (m, K, n_arm)
         best = ratio.reshape(len(Q), -1).argmax(axis=1)
@@ -173,8 +180,7 @@ class Share:
 
     def torque_ratio(self, q) -> float:
         """The largest |τ_j| / effort_j of one configuration q (nq,) over the motions."""
-        tau = _joint_torques(self.robot, np.asarray(q, dtype=float)[None], self.point_base, self.forces_base,
-                             self.gravity_base)[0]
+        tau = _joint_torques(self.robot, np.asarray(q, dtype=float)[None], self)[0]
         return float((np.abs(tau) / self.robot.model.effortLimit[self.robot.arm_q]).max())
 
 
@@ -185,6 +191,7 @@ def contact_share(robot, obj, hands, point, axis, *, base_pose,
     wrenches = np.vstack([motion_wrenches(obj.mass, obj.inertia, accel=0.0, ang_accel=0.0)[:1],
                           motion_wrenches(obj.mass, obj.inertia, accel=settings.accel,
                                           ang_accel=settings.ang_accel)])        # (K, 6), rest first
+    accels = np.vstack([np.zeros((1, 6)), np.hstack(post_grasp_motions(settings.accel, settings.ang_accel))])
     f = contact_forces(h, p[None], obj.com, wrenches)[0]                      # (3, K, 3), N, world
     if np.isnan(f).any():
         raise LoadError(f"robot_load: the hands {h.tolist()} and the contact {p.tolist()} are collinear; "
@@ -197,24 +204,52 @@ def contact_share(robot, obj, hands, point, axis, *, base_pose,
                  robot_force=float(robot_force.max()), carried_mass=float(robot_force[0] / g + gripper.mass),
                  grip_demand=float(np.linalg.norm(tangential, axis=1).max()),
                  grip_capacity=gripper.mu * 2.0 * gripper.grip_force, hand_force_limit=settings.hand_force_limit,
-                 point_base=R.T @ (p - oMbase[:3, 3]), forces_base=f[2] @ R, gravity_base=R.T @ GRAVITY)
+                 point_base=R.T @ (p - oMbase[:3, 3]), forces_base=f[2] @ R, gravity_base=R.T @ GRAVITY,
+                 com_base=R.T @ (np.asarray(obj.com, dtype=float) - oMbase[:3, 3]),
+                 accels_base=np.hstack([accels[:, :3] @ R, accels[:, 3:] @ R]))
 
 
-def _joint_torques(robot, Q, point, forces, gravity) -> np.ndarray:
-    """(m, K, n_arm) τ = g(q) + Jᵀ [f; (point − tcp) × f] for configurations Q (m, nq) and the forces
-    (K, 3) the robot applies to the object at `point` (3,), all in the base frame (N, m). With
-    S = [point − tcp]×, the moment term is f·(Sᵀ J_ω): τ = g + f (J_v + Sᵀ J_ω), one product per q."""
-    model, data = _gravity_model(robot, tuple(np.round(gravity, 12)))
+def _joint_torques(robot, Q, share: Share) -> np.ndarray:
+    """(m, K, n_arm) τ = M q̈ + g(q) + J_vᵀ f + J_ωᵀ ((point − tcp) × f) for configurations Q (m, nq) and
+    the share's K motions (forces f the robot applies to the object at `point`, the object's
+    accelerations), all in the base frame (N, m, s); q̈ = J⁺ [a + α × (tcp − com); α] with
+    J⁺ = Jᵀ (J Jᵀ)⁻¹ (full row rank; else the SVD pseudo-inverse). Pinocchio per q, numpy over all
+    (the cross products as products with [v]×: (l × f)·J_ω = f·([l]×ᵀ J_ω), α × r = α·[r]× for rows)."""
+    model, data = _gravity_model(robot, tuple(np.round(share.gravity_base, 12)))
     fid, arm = robot.tcp_frame_id, robot.arm_q
-    G, A = [], []
-    for q in Q:
-        G.append(pin.computeGeneralizedGravity(model, data, q)[arm])
+    block, n, m = _arm_block(robot), len(arm), len(Q)
+    g, J, M, tcp = (np.empty((m, *shape)) for shape in ((n,), (6, n), (n, n), (3,)))
+    for k, q in enumerate(Q):
+        g[k] = pin.computeGeneralizedGravity(model, data, q)[arm]
         pin.computeJointJacobians(model, data, q)
-        lx, ly, lz = point - pin.updateFramePlacement(model, data, fid).translation
-        J = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:, arm]
-        St = np.array([[0.0, lz, -ly], [-lz, 0.0, lx], [ly, -lx, 0.0]])      # Sᵀ, S = [lever]×
-        A.append(J[:3] + St @ J[3:])
-    return np.asarray(G)[:, None, :] + forces @ np.asarray(A)
+        tcp[k] = pin.updateFramePlacement(model, data, fid).translation
+        J[k] = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:, arm]
+        M[k] = pin.crba(model, data, q)[block]                              # symmetric (the test's rnea)
+    lever = _skew(share.point_base - tcp)                                    # (m, 3, 3) [point − tcp]×
+    tau = g[:, None] + share.forces_base @ (J[:, :3] + np.swapaxes(lever, 1, 2) @ J[:, 3:])
+    x = np.empty((m, len(share.accels_base), 6))                             # the TCP's [a; α] per motion
+    x[..., :3] = share.accels_base[:, :3] + share.accels_base[:, 3:] @ _skew(tcp - share.com_base)
+    x[..., 3:] = share.accels_base[:, 3:]
+    Jt = np.swapaxes(J, 1, 2)
+    try:
+        qdd = Jt @ np.linalg.solve(J @ Jt, np.swapaxes(x, 1, 2))            # (m, n, K)
+    except np.linalg.LinAlgError:                                            # a singular J
+        qdd = np.linalg.pinv(J) @ np.swapaxes(x, 1, 2)
+    return tau + np.swapaxes(M @ qdd, 1, 2)
+
+
+def _skew(v) -> np.ndarray:
+    """(m, 3, 3) [v]× of rows v (m, 3): [v]× w = v × w."""
+    S = np.zeros((len(v), 3, 3))
+    S[:, 0, 1], S[:, 0, 2], S[:, 1, 2] = -v[:, 2], v[:, 1], -v[:, 0]
+    S[:, 1, 0], S[:, 2, 0], S[:, 2, 1] = v[:, 2], -v[:, 1], v[:, 0]
+    return S
+
+
+@functools.lru_cache(maxsize=16)
+def _arm_block(robot):
+    """The index of the arm joints' block of an nv × nv matrix."""
+    return np.ix_(robot.arm_q, robot.arm_q)
 
 
 @functools.lru_cache(maxsize=16)

@@ -1,6 +1,7 @@
 """cell.load.robot_load against an independent computation: the explicit 6×9 grasp matrix and its
-pseudo-inverse for the split, Pinocchio's rnea with the object's force as an external force for the
-joint torques, the rated payload and the pads' friction, for every built-in scenario × robot plan."""
+pseudo-inverse for the split; Pinocchio's rnea from rest, with the joint accelerations that move the
+TCP with the object and the object's force as an external force, for the joint torques; the rated
+payload and the pads' friction; for every built-in scenario × robot plan."""
 
 import numpy as np
 import pinocchio as pin
@@ -39,23 +40,36 @@ def _independent(plan, accel=2.0, ang_accel=2.0, hand_limit=73.6):
     robot_force = np.linalg.norm(f[:, 2], axis=1)
     carried = robot_force[0] / 9.81 + robot.gripper.mass
 
-    # τ from rnea at rest with the world's gravity in the base frame and the object's force −f on the
-    # gripper as an external force on the TCP's parent joint (rnea returns M a + b − Σ Jᵀ f_ext).
+    # τ from rnea from rest (v = 0) with the world's gravity in the base frame, the joint accelerations
+    # that move the TCP with the object (least-norm, by lstsq; checked by Pinocchio's forward
+    # kinematics at second order) and the object's force −f on the gripper as an external force on the
+    # TCP's parent joint (rnea returns M a + b − Σ Jᵀ f_ext).
     R, t = plan.base_pose[:3, :3], plan.base_pose[:3, 3]
     model = pin.Model(robot.model)
     model.gravity = pin.Motion(R.T @ G, np.zeros(3))
     data = model.createData()
     q, zero = plan.q, np.zeros(model.nv)
-    pin.forwardKinematics(model, data, q)
+    pin.computeJointJacobians(model, data, q)
+    pin.framesForwardKinematics(model, data, q)
     joint = model.frames[robot.tcp_frame_id].parentJoint
     oMj = data.oMi[joint]
+    tcp = data.oMf[robot.tcp_frame_id].translation
+    J = pin.getFrameJacobian(model, data, robot.tcp_frame_id, pin.LOCAL_WORLD_ALIGNED)
+    com = R.T @ (obj.com - t)
     p_joint = oMj.actInv(R.T @ (p - t))                       # the contact point in the joint frame
     tau = []
-    for fk in f[:, 2]:
+    for fk, ak, alk in zip(f[:, 2], linear, angular):
+        a_b, al_b = R.T @ ak, R.T @ alk
+        target = np.hstack([a_b + np.cross(al_b, tcp - com), al_b])     # the TCP's, riding on the object
+        qdd = np.zeros(model.nv)
+        qdd[robot.arm_q] = np.linalg.lstsq(J[:, robot.arm_q], target, rcond=None)[0]
+        pin.forwardKinematics(model, data, q, zero, qdd)
+        reached = pin.getFrameClassicalAcceleration(model, data, robot.tcp_frame_id, pin.LOCAL_WORLD_ALIGNED)
+        np.testing.assert_allclose(np.hstack([reached.linear, reached.angular]), target, atol=1e-8)
         on_gripper = oMj.rotation.T @ (R.T @ -fk)
         fext = [pin.Force.Zero() for _ in range(model.njoints)]
         fext[joint] = pin.Force(on_gripper, np.cross(p_joint, on_gripper))
-        tau.append(pin.rnea(model, data, q, zero, zero, fext)[robot.arm_q])
+        tau.append(pin.rnea(model, data, q, zero, qdd, fext)[robot.arm_q])
     tau = np.abs(np.array(tau))
     effort = robot.model.effortLimit[robot.arm_q]
     tangential = f[:, 2] - np.outer(f[:, 2] @ a, a)
