@@ -21,11 +21,14 @@ For one robot contact (`point`, closing `axis`, world frame) and the arm at q, o
    max over motions and arm joints of |τ_j| / effort_j (URDF effort limits).
 3. **Payload.** The mass the robot holds at rest, |f_rest| / |g|, plus the gripper's mass, against
    the rated payload (`Robot.payload`, gripper included as datasheets count it).
-4. **Grip (pad-friction model).** Each pad squeezes with `grip_force` F; Coulomb friction on the two
-   pads passes any force across the closing axis up to μ · 2 · F. The demand is the largest
-   tangential part |f − (f·a) a| over the motions; the part along the closing axis is borne by the
-   jaw it pushes against (the fingers' drive), and point contacts put no moment about the closing
-   axis on the pads. Ratio `grip` = demand / (2 μ F).
+4. **Grip (pad-friction model).** Each pad squeezes with `grip_force` F (the datasheet's grasp
+   force). With the two fingers driven together (one drive, as on the Franka Hand and the 2F-85),
+   the pads' normal forces N₁, N₂ keep N₁ + N₂ = 2F while the part of f along the closing axis a
+   shifts them apart: N₁ − N₂ = f·a. Coulomb friction on the two pads passes any force across the
+   axis up to μ (N₁ + N₂) = μ · 2 · F; the demand is the largest tangential part |f − (f·a) a| over
+   the motions. Along the axis the far pad keeps its contact while |f·a| ≤ 2F (beyond, the object
+   pushes the jaws open); point contacts put no moment about the closing axis on the pads. Ratio
+   `grip` = max(tangential demand / (2 μ F), axial demand / (2 F)).
 5. **Hands.** The largest force on each human hand over the motions against
    `LoadSettings.hand_force_limit` (N, per hand). Ratio `hand`.
 
@@ -59,11 +62,12 @@ class Load:
     carried_mass : kg, what the robot holds at rest (|f_rest| / |g|) plus its gripper
     torques : (n_arm,) N·m, largest |τ_j| of each arm joint over the motions
     grip_demand : N, largest force the pads must pass by friction (across the closing axis)
+    axial_demand : N, largest force along the closing axis (against one pad)
     torque, payload, grip, hand : the four ratios (see the module docstring)
     limiting_joint : name of the arm joint with the largest |τ_j| / effort_j
     limiting_motion : the motion at which it peaks: 0 = at rest, k ≥ 1 = post-grasp motion k − 1
     robot : the robot's name; payload_limit : kg; effort_limit : N·m of the limiting joint;
-    grip_capacity : N, μ · 2 · F_grip; hand_force_limit : N
+    grip_capacity : N, μ · 2 · F_grip; axial_capacity : N, 2 · F_grip; hand_force_limit : N
     """
 
     hand_forces: np.ndarray
@@ -71,6 +75,7 @@ class Load:
     carried_mass: float
     torques: np.ndarray
     grip_demand: float
+    axial_demand: float
     torque: float
     payload: float
     grip: float
@@ -81,6 +86,7 @@ class Load:
     payload_limit: float
     effort_limit: float
     grip_capacity: float
+    axial_capacity: float
     hand_force_limit: float
 
     @property
@@ -109,6 +115,9 @@ class Load:
         if name == "payload":
             return (f"the {self.robot} would carry {self.carried_mass:.1f} kg (gripper included), "
                     f"{self.payload:.2f}× its {self.payload_limit:g} kg payload")
+        if name == "grip" and self.axial_demand / self.axial_capacity > self.grip_demand / self.grip_capacity:
+            return (f"the object pushes {self.axial_demand:.0f} N along the closing axis, {self.grip:.2f}× the "
+                    f"2 · F_grip = {self.axial_capacity:.0f} N that keeps the far pad on it")
         if name == "grip":
             return (f"the pads must pass {self.grip_demand:.0f} N by friction, {self.grip:.2f}× what "
                     f"μ · 2 · F_grip = {self.grip_capacity:.0f} N holds")
@@ -148,6 +157,8 @@ class Share:
     carried_mass: float
     grip_demand: float
     grip_capacity: float
+    axial_demand: float
+    axial_capacity: float
     hand_force_limit: float
     point_base: np.ndarray        # (3,) m, the contact in the base frame
     forces_base: np.ndarray       # (K, 3) N, the robot's force on the object per motion, base frame
@@ -171,11 +182,13 @@ class Share:
         names = _joint_names(robot)
         return tuple(Load(
             hand_forces=self.hand_forces, robot_force=self.robot_force, carried_mass=self.carried_mass,
-            torques=peak[i], grip_demand=self.grip_demand, torque=float(ratio[i, motions[i], joints[i]]),
-            payload=self.carried_mass / robot.payload, grip=self.grip_demand / self.grip_capacity,
+            torques=peak[i], grip_demand=self.grip_demand, axial_demand=self.axial_demand,
+            torque=float(ratio[i, motions[i], joints[i]]), payload=self.carried_mass / robot.payload,
+            grip=max(self.grip_demand / self.grip_capacity, self.axial_demand / self.axial_capacity),
             hand=float(self.hand_forces.max() / self.hand_force_limit), limiting_joint=names[joints[i]],
             limiting_motion=int(motions[i]), robot=robot.name, payload_limit=robot.payload,
             effort_limit=float(effort[joints[i]]), grip_capacity=self.grip_capacity,
+            axial_capacity=self.axial_capacity,
             hand_force_limit=self.hand_force_limit) for i in range(len(Q)))
 
     def torque_ratio(self, q) -> float:
@@ -203,7 +216,9 @@ def contact_share(robot, obj, hands, point, axis, *, base_pose,
     return Share(robot=robot, hand_forces=np.linalg.norm(f[:2], axis=2).max(axis=1),
                  robot_force=float(robot_force.max()), carried_mass=float(robot_force[0] / g + gripper.mass),
                  grip_demand=float(np.linalg.norm(tangential, axis=1).max()),
-                 grip_capacity=gripper.mu * 2.0 * gripper.grip_force, hand_force_limit=settings.hand_force_limit,
+                 grip_capacity=gripper.mu * 2.0 * gripper.grip_force,
+                 axial_demand=float(np.abs(f[2] @ a).max()), axial_capacity=2.0 * gripper.grip_force,
+                 hand_force_limit=settings.hand_force_limit,
                  point_base=R.T @ (p - oMbase[:3, 3]), forces_base=f[2] @ R, gravity_base=R.T @ GRAVITY,
                  com_base=R.T @ (np.asarray(obj.com, dtype=float) - oMbase[:3, 3]),
                  accels_base=np.hstack([accels[:, :3] @ R, accels[:, 3:] @ R]))

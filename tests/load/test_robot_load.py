@@ -74,9 +74,12 @@ def _independent(plan, accel=2.0, ang_accel=2.0, hand_limit=73.6):
     effort = robot.model.effortLimit[robot.arm_q]
     tangential = f[:, 2] - np.outer(f[:, 2] @ a, a)
     grip = np.linalg.norm(tangential, axis=1).max()
+    axial = np.abs(f[:, 2] @ a).max()            # pushes the object against one pad
+    squeeze = robot.gripper.grip_force
     return {"hand_forces": hand_forces, "robot_force": robot_force.max(), "carried_mass": carried,
                 "torques": tau.max(axis=0), "torque": (tau / effort).max(), "payload": carried / robot.payload,
-                "grip_demand": grip, "grip": grip / (robot.gripper.mu * 2 * robot.gripper.grip_force),
+                "grip_demand": grip, "axial_demand": axial,
+                "grip": max(grip / (robot.gripper.mu * 2 * squeeze), axial / (2 * squeeze)),
                 "hand": hand_forces.max() / hand_limit}
 
 
@@ -126,6 +129,20 @@ def test_the_table_overloads_the_panda_naming_its_payload_and_a_robot_that_can_c
     assert overloads and {r.limit for r in overloads} == {"payload"}
     assert all("panda would carry" in r.cause and "3 kg payload" in r.cause for r in overloads)
     assert "use a ur10" in str(raised.value)
+
+
+def test_a_vertical_closing_axis_bears_the_weight_on_the_lower_pad_a_horizontal_one_by_friction(planned):
+    """The UR10 closes vertically on the table's top: its share of the weight pushes along the axis,
+    against 2 F; the Panda closes horizontally on the crate's rim: the weight is friction's."""
+    table, crate = planned("table", "ur10"), planned("crate", "panda")
+    assert abs(table.contact.axis[2]) > 0.99 and abs(crate.contact.axis[2]) < 0.01
+    vertical, horizontal = _load(table), _load(crate)
+    assert vertical.axial_demand > 5 * vertical.grip_demand
+    assert vertical.grip == pytest.approx(vertical.axial_demand / (2 * table.robot.gripper.grip_force))
+    assert "along the closing axis" in vertical.describe("grip")
+    assert horizontal.grip_demand > 5 * horizontal.axial_demand
+    assert horizontal.grip == pytest.approx(horizontal.grip_demand / horizontal.grip_capacity)
+    assert "by friction" in horizontal.describe("grip")
 
 
 def test_several_configurations_at_once_are_the_single_ones(planned):
