@@ -62,13 +62,16 @@ class Benchmark:
     """Every run's numbers. records[problem][column] : list of dicts (seed, n_eval, n_points, time
     s, spacing, gd, igd, hv); summary[problem][column][metric] : mean, std, median; first_sets
     [problem][column] : (k, n_obj) F of the first run; fronts, refs : the true fronts and HV
-    references; wall : s; config : the settings."""
+    references; front_igd[problem] : IGD of the true front itself at the population's size
+    (`pareto_front(pop_size)`: what a run converged exactly and spread evenly scores, near enough);
+    wall : s; config : the settings."""
 
     records: dict
     summary: dict
     first_sets: dict
     fronts: dict
     refs: dict
+    front_igd: dict
     wall: float
     config: dict
 
@@ -125,7 +128,9 @@ def run_benchmark(problems=ARTICLE_PROBLEMS, columns=DEFAULT_COLUMNS, *, runs: i
                                                                    if parsed[c][0] != PEER else None)
                                                for c in columns},
               "front_points": front_points, "hv_ref": {n: refs[n].tolist() for n in names}}
-    return Benchmark(records, summary, first_sets, fronts, refs, wall, config)
+    front_igd = {name: indicators.igd(problem.pareto_front(pop_size), fronts[name])
+                 for name, problem in problems.items()}
+    return Benchmark(records, summary, first_sets, fronts, refs, front_igd, wall, config)
 
 
 def _warm_up() -> None:

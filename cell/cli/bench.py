@@ -62,7 +62,7 @@ def run(args) -> int:
         print("\n" + verdicts_text(article_verdicts(bench, columns[0])))
     if args.json:
         doc = {"argv": sys.argv[1:], "config": bench.config, "wall_time": bench.wall, "summary": bench.summary,
-               "runs": bench.records}
+               "front_igd": bench.front_igd, "runs": bench.records}
         with open(args.json, "w") as fh:
             json.dump(doc, fh, indent=1)
         print(f"\nraw numbers: {args.json}")
@@ -109,6 +109,9 @@ def report(bench, command: str = "") -> str:
         _table("Table 2. Generational distance (GD)", bench, "gd", e),
         _table("Table 3. Time per run, ms (mean)", bench, "time", lambda x: f"{1e3 * x:.1f}", with_std=False),
         _table("IGD", bench, "igd", e),
+        f"The true front itself at {cfg['pop_size']} points (`pareto_front({cfg['pop_size']})`, evenly spread) "
+        "scores IGD " + ", ".join(f"{name} {e(v)}" for name, v in bench.front_igd.items())
+        + ": a run converged exactly and spread evenly scores about that.",
         _table("Hypervolume (reference: true front's nadir + 10 % of its range)", bench, "hv",
                lambda x: f"{x:.4g}", higher_better=True),
     ]
