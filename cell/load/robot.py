@@ -17,7 +17,7 @@ For one robot contact (`point`, closing `axis`, world frame) and the arm at q, o
    acceleration on the Panda; at a singularity the least-squares one). M from Pinocchio's `crba`,
    g from `computeGeneralizedGravity` with the world's gravity seen in the base frame; the gripper's
    and the arm's own masses are the URDF's inertias. The arm's own inertia raises the built-in plans'
-   torque ratios by 0.05–0.08 (stool/Panda 0.49 → 0.57, chair/UR5 0.27 → 0.34). Ratio `torque` =
+   torque ratios by 0.05–0.08 (stool/Panda 0.49 → 0.57, chair/UR5 0.27 → 0.33). Ratio `torque` =
    max over motions and arm joints of |τ_j| / effort_j (URDF effort limits).
 3. **Payload.** The mass the robot holds at rest, |f_rest| / |g|, plus the gripper's mass, against
    the rated payload (`Robot.payload`, gripper included as datasheets count it).
