@@ -205,11 +205,15 @@ def duplicates(X, Y, weights):  # pragma: no cover - compiled
     """(len(Y),) bool, the rows of Y equal to a row of X or to an earlier row of Y: the rows sorted
     (stable: parents first) by their projection on `weights` (n_var,), equal rows having equal keys
     and so sitting next to each other (a run of equal keys with different rows in between could
-    hide a copy: harmless); only neighbours with equal keys are compared in full."""
+    hide a copy: harmless); only neighbours with equal keys are compared in full. Each key is summed
+    in index order here, not by BLAS, so equal rows get equal keys whatever the BLAS or the CPU."""
     nx = X.shape[0]
     Z = np.concatenate((X, Y))
     n, d = Z.shape
-    key = np.dot(Z, weights)  # BLAS, as numpy's Z @ weights
+    key = np.zeros(n)
+    for i in range(n):
+        for j in range(d):
+            key[i] += Z[i, j] * weights[j]
     order = argsort(key)
     dup = np.zeros(n, dtype=np.bool_)
     for p in range(n - 1):

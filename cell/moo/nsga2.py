@@ -15,11 +15,11 @@ ends of later fronts (+inf crowding) breed too. Two more departures from our ear
 pymoo's behaviour: parents are paired without replacement (each tournament winner parents about as
 many children; random pairs with replacement leave a third of the pool unused), and equal survival
 keys are ordered at random. The last front is cut one row at a time, crowding recomputed after
-each (`crowding_truncate`). Measured now (ZDT2): seeds 0–29, median IGD 0.028, mean 0.065, 2 of
-30 collapsed (7 points, IGD 0.63; 20 points, 0.48); seeds 0–299, median 0.029, mean 0.053, 14 of
-300 above 0.3 (the same rule with SBX's powers by `pow`, other random paths: median 0.029, mean
-0.049, 11 of 300). With the cut in rounds of a quarter of the excess, seeds 0–29: median 0.029,
-mean 0.051, 2 of 30; pymoo's NSGA-II, same seeds: median 0.026, mean 0.033, 1 of 30 at 0.18.
+each (`crowding_truncate`). Measured now (ZDT2): seeds 0–29, median IGD 0.029, mean 0.045, 1 of
+30 collapsed (IGD 0.50); seeds 0–299, median 0.029, mean 0.042, 8 of 300 above 0.3. Before the
+duplicate keys were summed in a fixed order (a BLAS dot product gave some copies keys 1 ulp apart,
+so they were let through): 2 of 30 and 14 of 300, mean 0.065 and 0.053. pymoo's NSGA-II, seeds
+0–29: median 0.026, mean 0.033, 1 of 30 at 0.18.
 `_survive`, `_generation`.
 
 The variables are handled scaled to the unit cube, z = (x − xl) / (xu − xl) (the operators are

@@ -76,3 +76,20 @@ def test_offspring_kernel_is_the_mating_by_parts(selection):
         expected = _offspring_by_parts(Z, F, cd, N, reps, pool_size, 1.0 / d, np.random.default_rng(trial))
         assert rate == 0.0
         np.testing.assert_array_equal(Y, expected)
+
+
+@pytest.mark.parametrize("d", [10, 12, 30])
+def test_every_copy_of_a_parent_or_an_earlier_child_is_found_wherever_it_sits(d):
+    """NSGA-II's duplicate elimination (`cell.moo._jit.duplicates`), against an exact row comparison:
+    children copied from parents or from earlier children, at the end of batches of every length mod 4
+    (where a BLAS dot product sums the last rows in another order: 1 ulp apart, so the copies were missed)."""
+    from cell.moo._jit import duplicates
+    from cell.moo.nsga2 import _weights
+
+    rng = np.random.default_rng(d)
+    for n in range(130, 170):
+        X, Y = rng.random((100, d)), rng.random((n - 100, d))
+        Y[-3:] = X[:3]
+        Y[-5] = Y[0]
+        expected = np.array([any(np.array_equal(y, z) for z in np.vstack([X, Y[:i]])) for i, y in enumerate(Y)])
+        np.testing.assert_array_equal(duplicates(X, Y, _weights(d)), expected)
