@@ -126,7 +126,7 @@ def plan_motion(robot: Robot, checker: CollisionChecker, q_start, q_pregrasp, q_
         straight = bool(planned) and len(planned[-1][1]) == 2       # every attempt would give it again
         if len(planned) < settings.transits and attempt + 1 < settings.attempts and not straight:
             continue
-        for timed_transit, transit in sorted(planned, key=lambda p: p[0].t[-1]):   # the fastest first
+        for timed_transit, transit in sorted(planned, key=lambda p: p[0].duration):   # the fastest first
             try:
                 _verify(checker, timed_transit.q, "transit", radii)
             except NoPath as exc:

@@ -31,7 +31,7 @@ def test_bench_writes_tables_json_and_figures(tmp_path, capsys):
     assert (tmp_path / "fig" / "SCH.png").stat().st_size > 1000
 
 
-def test_the_true_fronts_own_igd_is_that_of_evenly_spread_points_on_it(capsys):
+def test_the_true_fronts_own_igd_is_that_of_evenly_spread_points_on_it():
     """ZDT1's front f2 = 1 − √f1: 100 points evenly spaced by arc length (an independent resampling)
     score the IGD the bench reports for the true front at the population's size."""
     bench = run_benchmark(["ZDT1"], ["nsga2"], runs=1, pop_size=100, n_iter=2)

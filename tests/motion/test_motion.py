@@ -171,12 +171,11 @@ def test_of_several_transits_the_fastest_checked_one_is_kept():
     plans = {n: plan_motion(s.robot, s.checker, s.q_start, s.q_pregrasp, s.q_grasp, opening=s.opening,
                             person=s.person, settings=MotionSettings(transits=n))
              for n in (1, 8)}
-    for m in plans.values():                           # not the straight joint-space segment
-        Q = m.q[m.segment == 0]
+    for m in plans.values():
+        Q = m.q[m.segment == 0]                        # not the straight joint-space segment
         u = (Q[-1] - Q[0]) / np.linalg.norm(Q[-1] - Q[0])
         off = (Q - Q[0]) - np.outer((Q - Q[0]) @ u, u)
         assert np.max(np.linalg.norm(off, axis=1)) > 0.05
-    assert plans[8].segment_duration("transit") < plans[1].segment_duration("transit")   # 4.35 s, 5.91 s
-    for m in plans.values():
         np.testing.assert_array_equal(m.q[0], s.q_start)
         np.testing.assert_allclose(m.q[-1], s.q_grasp, atol=1e-9)
+    assert plans[8].segment_duration("transit") < plans[1].segment_duration("transit")   # 4.35 s, 5.91 s
